@@ -1,0 +1,102 @@
+cmake_minimum_required(VERSION 3.16)
+project(liftoff VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LIFTOFF_ENABLE_TESTS "Build the unit and integration tests" ON)
+option(LIFTOFF_ENABLE_PERF "Build the benchmarks in perf/" ON)
+set(LIFTOFF_ENABLE_RENDER AUTO CACHE STRING "OSMesa renderer: AUTO, ON (required) or OFF")
+set(LIFTOFF_ENABLE_MPI AUTO CACHE STRING "MPI sweeps: AUTO, ON (required) or OFF")
+option(LIFTOFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LIFTOFF_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(LIFTOFF_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "Read-only shared material (CML sample inputs); tests that need it skip when absent")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(LiftoffKokkos)   # defines the Kokkos::kokkos target, sets LIFTOFF_KOKKOS_SUMMARY
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(PNG REQUIRED)
+
+if(LIFTOFF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---------------------------------------------------------------- library
+add_library(liftoff STATIC)
+add_library(liftoff::liftoff ALIAS liftoff)
+target_include_directories(liftoff PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_link_libraries(liftoff PUBLIC Kokkos::kokkos Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PkgConfig::TOMLPP PNG::PNG)
+target_compile_options(liftoff PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/liftoff_version.hpp @ONLY)
+
+add_subdirectory(kernels)
+add_subdirectory(solver)
+
+# optional renderer
+set(LIFTOFF_HAVE_RENDER OFF)
+if(NOT LIFTOFF_ENABLE_RENDER STREQUAL "OFF")
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+  find_package(Freetype)
+  if(OSMESA_FOUND)
+    set(LIFTOFF_HAVE_RENDER ON)
+  elseif(LIFTOFF_ENABLE_RENDER STREQUAL "ON")
+    message(FATAL_ERROR "LIFTOFF_ENABLE_RENDER=ON but OSMesa (libosmesa6-dev) was not found")
+  endif()
+endif()
+if(LIFTOFF_HAVE_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+target_compile_definitions(liftoff PUBLIC LIFTOFF_HAVE_RENDER=$<BOOL:${LIFTOFF_HAVE_RENDER}>)
+
+# optional MPI
+set(LIFTOFF_HAVE_MPI OFF)
+if(NOT LIFTOFF_ENABLE_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(LIFTOFF_HAVE_MPI ON)
+    target_link_libraries(liftoff PUBLIC MPI::MPI_CXX)
+  elseif(LIFTOFF_ENABLE_MPI STREQUAL "ON")
+    message(FATAL_ERROR "LIFTOFF_ENABLE_MPI=ON but no MPI (libopenmpi-dev) was found")
+  endif()
+endif()
+target_compile_definitions(liftoff PUBLIC LIFTOFF_HAVE_MPI=$<BOOL:${LIFTOFF_HAVE_MPI}>)
+
+add_subdirectory(apps)
+
+if(LIFTOFF_ENABLE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LIFTOFF_ENABLE_PERF)
+  if(NOT LIFTOFF_ENABLE_TESTS)
+    enable_testing()
+  endif()
+  add_subdirectory(perf)
+endif()
+if(LIFTOFF_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# ---------------------------------------------------------------- summary
+message(STATUS "")
+message(STATUS "liftoff ${PROJECT_VERSION} configuration")
+message(STATUS "  Kokkos        : ${LIFTOFF_KOKKOS_SUMMARY}")
+message(STATUS "  render (OSMesa): ${LIFTOFF_HAVE_RENDER}")
+message(STATUS "  MPI           : ${LIFTOFF_HAVE_MPI}")
+message(STATUS "  tests / perf  : ${LIFTOFF_ENABLE_TESTS} / ${LIFTOFF_ENABLE_PERF}")
+message(STATUS "  sanitizers    : ${LIFTOFF_SANITIZE}   fuzzers: ${LIFTOFF_FUZZ}")
+message(STATUS "  shared data   : ${LIFTOFF_SHARED_DIR}")
+message(STATUS "")

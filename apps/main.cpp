@@ -1,0 +1,36 @@
+// liftoff: contact take-off simulator of a hard-disk slider. Thin front end: parse options,
+// initialise Kokkos, dispatch to the subcommand, turn exceptions into messages and exit codes.
+#include <Kokkos_Core.hpp>
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "kernels/types.hpp"
+#include "liftoff_version.hpp"
+#include "solver/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"liftoff: contact take-off simulator for hard-disk sliders"};
+  app.set_version_flag("--version", std::string("liftoff ") + LIFTOFF_VERSION_STRING);
+  app.require_subcommand(1);
+  std::vector<liftoff::app::Command> commands;
+  // (subcommands are registered here)
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  int rc = 1;
+  Kokkos::initialize(argc, argv);
+  try {
+    for (auto& c : commands)
+      if (c.sub->parsed()) rc = c.run();
+  } catch (const liftoff::InputError& e) {
+    std::cerr << "liftoff: input error: " << e.what() << "\n";
+    rc = 2;
+  } catch (const std::exception& e) {
+    std::cerr << "liftoff: error: " << e.what() << "\n";
+    rc = 1;
+  }
+  Kokkos::finalize();
+  return rc;
+}

@@ -1,0 +1,60 @@
+#pragma once
+// The one place that names liftoff's execution and memory spaces, its View aliases and the
+// math functions kernels may call. No other file in kernels/ may test a backend macro.
+#include <Kokkos_Core.hpp>
+
+namespace liftoff {
+
+using ExecSpace = Kokkos::DefaultExecutionSpace;
+using MemSpace = ExecSpace::memory_space;
+using HostExecSpace = Kokkos::DefaultHostExecutionSpace;
+using HostSpace = Kokkos::HostSpace;
+
+// Fields on the grid are indexed (i, j): i along x (leading edge -> trailing edge),
+// j along y (y = 0 edge -> y = W edge).
+using View1D = Kokkos::View<double*, MemSpace>;
+using View2D = Kokkos::View<double**, MemSpace>;
+using IView2D = Kokkos::View<int**, MemSpace>;
+using ConstView1D = Kokkos::View<const double*, MemSpace>;
+using ConstView2D = Kokkos::View<const double**, MemSpace>;
+/// Read-only table (lookup tables for flow factors and contact integrals).
+using TableView = Kokkos::View<const double*, MemSpace, Kokkos::MemoryTraits<Kokkos::RandomAccess>>;
+using HostView1D = Kokkos::View<double*, HostSpace>;
+using HostView2D = Kokkos::View<double**, HostSpace>;
+
+using RangePolicy = Kokkos::RangePolicy<ExecSpace>;
+using MDPolicy2D = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>>;
+
+// Kokkos 3.4 keeps its math functions in Kokkos::Experimental; 3.7+ in Kokkos::.
+namespace kmath {
+#if KOKKOS_VERSION >= 30700
+namespace km = ::Kokkos;
+#else
+namespace km = ::Kokkos::Experimental;
+#endif
+KOKKOS_INLINE_FUNCTION double sqrt(double x) { return km::sqrt(x); }
+KOKKOS_INLINE_FUNCTION double cbrt(double x) { return km::cbrt(x); }
+KOKKOS_INLINE_FUNCTION double exp(double x) { return km::exp(x); }
+KOKKOS_INLINE_FUNCTION double log(double x) { return km::log(x); }
+KOKKOS_INLINE_FUNCTION double pow(double x, double y) { return km::pow(x, y); }
+KOKKOS_INLINE_FUNCTION double fabs(double x) { return km::fabs(x); }
+KOKKOS_INLINE_FUNCTION double erfc(double x) { return km::erfc(x); }
+KOKKOS_INLINE_FUNCTION double floor(double x) { return km::floor(x); }
+KOKKOS_INLINE_FUNCTION bool isfinite(double x) { return km::isfinite(x); }
+KOKKOS_INLINE_FUNCTION double fmin(double a, double b) { return a < b ? a : b; }
+KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
+}  // namespace kmath
+
+/// RAII profiling region (Kokkos 3.4 has no ScopedRegion).
+class ProfileRegion {
+ public:
+  explicit ProfileRegion(const char* name) { Kokkos::Profiling::pushRegion(name); }
+  ~ProfileRegion() { Kokkos::Profiling::popRegion(); }
+  ProfileRegion(const ProfileRegion&) = delete;
+  ProfileRegion& operator=(const ProfileRegion&) = delete;
+};
+
+/// Human-readable name of the execution space and its concurrency, e.g. "OpenMP x2".
+std::string execution_space_description();
+
+}  // namespace liftoff

@@ -1,0 +1,11 @@
+# Benchmarks: one executable per benchmark, small sizes under ctest (label perf), --full on demand.
+function(liftoff_add_perf name)
+  cmake_parse_arguments(P "" "" "SOURCES;ARGS" ${ARGN})
+  add_executable(${name} ${P_SOURCES})
+  target_link_libraries(${name} PRIVATE liftoff::liftoff)
+  target_compile_definitions(${name} PRIVATE LIFTOFF_SHARED_DIR="${LIFTOFF_SHARED_DIR}"
+                                             LIFTOFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name} ${P_ARGS})
+  set_tests_properties(${name} PROPERTIES LABELS perf TIMEOUT 600
+    ENVIRONMENT "OMP_PROC_BIND=false")
+endfunction()
