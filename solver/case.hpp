@@ -175,6 +175,27 @@ struct Outputs {
   bool write_png = true;
 };
 
+/// Values of a CML Air run.dat that have no other home in the case, kept so that a converted
+/// case says everything the run.dat said (docs/cml-compatibility.md: what liftoff honours).
+/// istiff lives in Numerics::compute_stiffness, iadpt in GridSpec::adapt.
+struct CmlRunControl {
+  bool present = false;  ///< the case came from a run.dat (or a TOML [cml] section)
+  int isolv = 1;  ///< 0 fixed attitude, 1 equilibrium, 2 geometry only, 3 gap extrapolation
+  int ioldg = 0;  ///< 1: CML reads x.dat/y.dat (liftoff does not)
+  int isave = 0;  ///< 0 none, 1 first case, 2 every case
+  int sort = 0;   ///< 1: runs sorted by radius (else by |skew|)
+  /// CML's own grid size (16k+1, clamped to 33..993); liftoff uses GridSpec::nx/ny as given.
+  int nx_rounded = 0, ny_rounded = 0;
+  bool output_shear = false;
+  bool do_humidity = false;
+  double humidity_percent = 0.0;
+  // Sensitivity increments (any non-zero one makes CML add +/- runs; liftoff does not).
+  double crown_inc_m = 0.0, camber_inc_m = 0.0, twist_inc_m = 0.0;
+  double taper_length_inc_m = 0.0, taper_angle_inc_rad = 0.0, load_inc_N = 0.0;
+  double pitch_torque_inc_Nm = 0.0, roll_torque_inc_Nm = 0.0, recess_inc_m = 0.0;
+  int iwscale = 0;
+};
+
 struct Case {
   std::string name;
   std::string source_file;  ///< where it was read from (for messages)
@@ -189,6 +210,7 @@ struct Case {
   /// at least 5 nm).
   double reference_height_m = 10e-9;
   Outputs outputs;
+  CmlRunControl cml;  ///< only meaningful when cml.present
 };
 
 /// Checks ranges and consistency; throws InputError naming case.source_file and the field.
