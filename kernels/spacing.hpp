@@ -1,0 +1,41 @@
+#pragma once
+// Local spacing from the rasterised recess and an attitude (docs/conventions.md):
+//   h(x, y) = h_te + pitch (L - x) - roll (y - W/2) + recess(x, y)
+// The reference plane is linear, so its mean over a control volume (or a face) is its value at
+// the centre of that control volume (or face): the spacing means need no sub-sampling.
+#include "kernels/types.hpp"
+
+namespace liftoff {
+
+/// CML's reference plane: spacing at (x, y) of the plane through the trailing-edge centre.
+struct ReferencePlane {
+  double fly_height_m = 0.0;  ///< h_te: plane spacing at (L, W/2)
+  double pitch_rad = 0.0;     ///< + : leading edge farther from the disk
+  double roll_rad = 0.0;      ///< + : the y = W side closer to the disk
+  double length_m = 0.0;
+  double half_width_m = 0.0;
+  KOKKOS_INLINE_FUNCTION double operator()(double x, double y) const {
+    return fly_height_m + pitch_rad * (length_m - x) - roll_rad * (y - half_width_m);
+  }
+};
+
+/// Spacing at CV centres (nx, ny), x-face centres (nx+1, ny) and y-face centres (nx, ny+1),
+/// launched over (nx+1) x (ny+1).
+struct SpacingFunctor {
+  ConstView2D recess_cv, recess_xface, recess_yface;
+  ConstView1D centre_x, centre_y, face_x, face_y;
+  View2D h_cv, h_xface, h_yface;
+  ReferencePlane plane;
+  int nx = 0, ny = 0;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    if (j < ny) {
+      const double yc = centre_y(j);
+      h_xface(i, j) = plane(face_x(i), yc) + recess_xface(i, j);
+      if (i < nx) h_cv(i, j) = plane(centre_x(i), yc) + recess_cv(i, j);
+    }
+    if (i < nx) h_yface(i, j) = plane(centre_x(i), face_y(j)) + recess_yface(i, j);
+  }
+};
+
+}  // namespace liftoff
