@@ -21,6 +21,7 @@ for a in "$@"; do
   case "$a" in
     --cuda) want_cuda=1 ;;
     --print-prefix) echo "$OMP_PREFIX"; exit 0 ;;
+    --print-cuda-prefix) echo "$CUDA_PREFIX"; exit 0 ;;
     -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option '$a' (see --help)" >&2; exit 2 ;;
   esac
@@ -77,9 +78,9 @@ fetch_kokkos_source() {
   echo "$dst"
 }
 
-build_kokkos() {  # prefix, extra cmake args...
+build_kokkos() {  # source, prefix, extra cmake args...
+  local src="$1"; shift
   local prefix="$1"; shift
-  local src; src=$(fetch_kokkos_source)
   local bdir; bdir=$(mktemp -d "$CACHE/build.XXXXXX")
   say "building Kokkos $KOKKOS_VERSION into $prefix ($*)"
   cmake -S "$src" -B "$bdir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix.tmp" \
@@ -99,26 +100,22 @@ mkdir -p "$CACHE"
 if [ -f "$OMP_PREFIX/lib/cmake/Kokkos/KokkosConfig.cmake" ] || [ -f "$OMP_PREFIX/lib64/cmake/Kokkos/KokkosConfig.cmake" ]; then
   say "Kokkos (OpenMP+Serial) cached at $OMP_PREFIX"
 else
-  build_kokkos "$OMP_PREFIX" -DKokkos_ENABLE_OPENMP=ON
+  build_kokkos "$(fetch_kokkos_source)" "$OMP_PREFIX" -DKokkos_ENABLE_OPENMP=ON
 fi
 
 if [ $want_cuda = 1 ]; then
-  if [ -f "$CUDA_PREFIX/lib/cmake/Kokkos/KokkosConfig.cmake" ] || [ -f "$CUDA_PREFIX/lib64/cmake/Kokkos/KokkosConfig.cmake" ]; then
+  if [ -f "$CUDA_PREFIX/lib/cmake/Kokkos/KokkosConfig.cmake" ]; then
     say "Kokkos (CUDA) cached at $CUDA_PREFIX"
   else
-    bash "$(dirname "$0")/kokkos-cuda-patch.sh" "$(fetch_kokkos_source)" "$CACHE/src/kokkos-$KOKKOS_VERSION-cuda"
-    src_cuda="$CACHE/src/kokkos-$KOKKOS_VERSION-cuda"
-    # build from the patched copy
-    SRC_ROOT_SAVE=$SRC_ROOT
-    bdir=$(mktemp -d "$CACHE/build.XXXXXX")
-    say "building Kokkos $KOKKOS_VERSION (CUDA) into $CUDA_PREFIX"
-    CXX="$src_cuda/bin/nvcc_wrapper_liftoff" cmake -S "$src_cuda" -B "$bdir" -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_INSTALL_PREFIX="$CUDA_PREFIX" -DCMAKE_CXX_STANDARD=17 -DKokkos_ENABLE_SERIAL=ON \
-      -DKokkos_ENABLE_CUDA=ON -DKokkos_ENABLE_CUDA_LAMBDA=ON -DKokkos_ARCH_AMPERE80=ON \
-      -DKokkos_ENABLE_TESTS=OFF >"$bdir/configure.log" 2>&1 || { cat "$bdir/configure.log" >&2; exit 1; }
-    cmake --build "$bdir" -j"$(nproc)" >"$bdir/build.log" 2>&1 || { tail -50 "$bdir/build.log" >&2; exit 1; }
-    cmake --install "$bdir" >/dev/null
-    rm -rf "$bdir"
+    command -v nvcc >/dev/null || [ -x /usr/local/cuda/bin/nvcc ] \
+      || { echo "setup.sh --cuda: nvcc not found (install the CUDA toolkit)" >&2; exit 1; }
+    export PATH="$PATH:/usr/local/cuda/bin"
+    src_cuda="$SRC_ROOT/kokkos-$KOKKOS_VERSION-cuda13"
+    [ -x "$src_cuda/bin/nvcc_wrapper_liftoff" ] \
+      || bash "$(dirname "$0")/kokkos-cuda-patch.sh" "$(fetch_kokkos_source)" "$src_cuda"
+    CXX="$src_cuda/bin/nvcc_wrapper_liftoff" build_kokkos "$src_cuda" "$CUDA_PREFIX" \
+      -DKokkos_ENABLE_CUDA=ON -DKokkos_ENABLE_CUDA_LAMBDA=ON -DKokkos_ARCH_AMPERE80=ON
   fi
+  echo "CUDA Kokkos: configure liftoff with -DKokkos_ROOT=$CUDA_PREFIX -DCMAKE_CXX_COMPILER=$SRC_ROOT/kokkos-$KOKKOS_VERSION-cuda13/bin/nvcc_wrapper_liftoff"
 fi
 say "done"
