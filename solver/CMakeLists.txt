@@ -1,6 +1,21 @@
 # solver/: the numerics and the host side. Keep the list explicit (one line per file).
 target_sources(liftoff PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/error.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/air.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/case_io.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/case_toml.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/case_validate.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cml_reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/flow_factor.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bearing.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/direct_solver.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/reynolds.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/contact.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/stencil.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/multigrid_setup.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/multigrid_solve.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/multigrid_relax.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/multigrid_transfer.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/grid.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry.cpp
 )

@@ -1,0 +1,218 @@
+#pragma once
+// Asperity contact on lookup tables: Chang-Etsion-Bogy (CEB, elastic-plastic) and
+// Greenwood-Williamson (GW, elastic). docs/contact.md derives everything used here.
+//
+// With h = d/sigma (d the local separation between the slider surface and the disk's mean
+// summit plane) and w = omega_c/sigma, the nominal contact pressure and the real-area fraction are
+//   p_c(d)   = eta (4/3) E sqrt(R) sigma^{3/2} G_p(h),  G_p = I_e(h) + (3/2) sqrt(w) I_p(h)
+//   A_r/A(d) = pi eta R sigma G_a(h),                   G_a = F_1(h) + F_1(h + w)
+// with I_e = int_0^w u^{3/2} phi(h+u) du, I_p = 2 F_1(h+w) + w F_0(h+w) and
+// F_n(t) = int_t^inf (s - t)^n phi(s) ds (phi: the standard normal density). GW is w -> inf:
+// G_p = F_{3/2}(h), G_a = F_1(h).
+//
+// G_p and G_a are tabulated on the host (solver/contact.cpp) as cubic Hermite pieces on a
+// uniform grid of h in [h_lo, h_hi]. Outside the table:
+//   h >= h_hi : zero (the table ends where p_c has fallen below ~1e-17 of p_c(0));
+//   h <  h_lo : the deep-interference asymptote (contact_asymptote below).
+#include "kernels/types.hpp"
+
+namespace liftoff {
+
+/// Coefficients per table interval: pressure c0..c3, then area c0..c3 (one 64-byte line).
+constexpr int kContactCoefPerInterval = 8;
+
+/// Small fixed parameters of one run's table; they ride in functors by value.
+struct ContactTableParams {
+  double h_lo = 0.0;      ///< lower end of the table (units of sigma)
+  double h_hi = 0.0;      ///< upper end: zero pressure and area at and above
+  double inv_dh = 0.0;    ///< 1 / table spacing
+  int n_intervals = 0;
+  int greenwood_williamson = 0;  ///< 1: w = infinity (no plastic branch)
+  double w = 0.0;                ///< omega_c / sigma (CEB)
+  double plastic_factor = 0.0;   ///< (3/2) sqrt(w) (CEB), 0 for GW
+};
+
+/// Standard normal density.
+KOKKOS_INLINE_FUNCTION double std_normal_pdf(double s) {
+  return 0.39894228040143267794 * kmath::exp(-0.5 * s * s);
+}
+/// F_0(t) = P(Z > t).
+KOKKOS_INLINE_FUNCTION double gaussian_f0(double t) {
+  return 0.5 * kmath::erfc(t * 0.70710678118654752440);
+}
+/// F_1(t) = E[(Z - t)_+] = phi(t) - t F_0(t).
+KOKKOS_INLINE_FUNCTION double gaussian_f1(double t) {
+  return std_normal_pdf(t) - t * gaussian_f0(t);
+}
+
+/// Deep interference, h < h_lo (h_lo <= -12): with a = -h, expand
+/// (s - h)^{3/2} = a^{3/2} (1 + s/a)^{3/2} = a^{3/2} sum_k C(3/2, k) (s/a)^k, so that
+/// I_e = a^{3/2} sum_k C(3/2,k) a^{-k} M_k(h + w) with the truncated Gaussian moments
+/// M_k(t) = int_{-inf}^t s^k phi(s) ds (M_k = (k-1) M_{k-2} - t^{k-1} phi(t)); the mass of phi
+/// below s = h is < phi(12) ~ 1e-32 and is neglected. For GW M_k are the full moments
+/// 1, 0, 1, 0, 3, 0, 15, 0, 105. I_p and G_a keep their closed forms. Terms up to k = 8: the
+/// first neglected one is below 1e-10 relative at a = 12.
+KOKKOS_INLINE_FUNCTION void contact_asymptote(const ContactTableParams& p, double h_in, double& gp,
+                                              double& ga) {
+  // Separations below -1e100 sigma (or -inf) are taken as -1e100 sigma: results stay finite.
+  const double h = kmath::fmax(h_in, -1e100);
+  const double a = -h;
+  const double inv_a = 1.0 / a;
+  // C(3/2, k), k = 0..8
+  const double c[9] = {1.0,           1.5,           0.375,          -0.0625,       0.0234375,
+                       -0.01171875,   0.0068359375,  -0.00439453125, 0.003021240234375};
+  double m[9];
+  // Above t = 40 phi(t) t^7 underflows: the truncated moments are the full ones.
+  const double t = p.greenwood_williamson ? 0.0 : h + p.w;
+  if (p.greenwood_williamson || t > 40.0) {
+    m[0] = 1.0; m[1] = 0.0; m[2] = 1.0; m[3] = 0.0; m[4] = 3.0;
+    m[5] = 0.0; m[6] = 15.0; m[7] = 0.0; m[8] = 105.0;
+  } else if (t < -40.0) {  // |t|^7 phi(t) underflows: nothing of the elastic branch is left
+    for (int k = 0; k <= 8; ++k) m[k] = 0.0;
+  } else {
+    const double ph = std_normal_pdf(t);
+    m[0] = gaussian_f0(-t);  // Phi(t), accurate in the lower tail too
+    m[1] = -ph;
+    double tk = t;  // t^{k-1}
+    for (int k = 2; k <= 8; ++k) {
+      m[k] = (k - 1) * m[k - 2] - tk * ph;
+      tk *= t;
+    }
+  }
+  double sum = 0.0, ak = 1.0;
+  for (int k = 0; k <= 8; ++k) {
+    sum += c[k] * ak * m[k];
+    ak *= inv_a;
+  }
+  const double ie = a * kmath::sqrt(a) * sum;
+  if (p.greenwood_williamson) {
+    gp = ie;
+    ga = gaussian_f1(h);
+  } else {
+    const double f0t = gaussian_f0(t);
+    const double f1t = std_normal_pdf(t) - t * f0t;
+    gp = ie + p.plastic_factor * (2.0 * f1t + p.w * f0t);
+    ga = gaussian_f1(h) + f1t;
+  }
+}
+
+/// The nondimensional contact integrals G_p(h) and G_a(h) at h = d/sigma: table lookup inside
+/// [h_lo, h_hi), the asymptote below, zero at and above h_hi (and for NaN).
+template <class CoefView>
+KOKKOS_INLINE_FUNCTION void contact_integrals(const CoefView& coef, const ContactTableParams& p,
+                                              double h, double& gp, double& ga) {
+  if (!(h < p.h_hi)) {
+    gp = 0.0;
+    ga = 0.0;
+    return;
+  }
+  if (h < p.h_lo) {
+    contact_asymptote(p, h, gp, ga);
+    return;
+  }
+  const double x = (h - p.h_lo) * p.inv_dh;
+  int k = static_cast<int>(x);
+  if (k >= p.n_intervals) k = p.n_intervals - 1;
+  const double tau = x - k;
+  const int b = kContactCoefPerInterval * k;
+  gp = coef(b) + tau * (coef(b + 1) + tau * (coef(b + 2) + tau * coef(b + 3)));
+  ga = coef(b + 4) + tau * (coef(b + 5) + tau * (coef(b + 6) + tau * coef(b + 7)));
+}
+
+/// Scales from the nondimensional integrals to SI: p_c = pressure_scale G_p, A_r/A = area_scale G_a.
+struct ContactScales {
+  double inv_sigma = 0.0;          ///< 1/m
+  double pressure_scale_Pa = 0.0;  ///< eta (4/3) E sqrt(R) sigma^{3/2}
+  double area_scale = 0.0;         ///< pi eta R sigma
+};
+
+/// Per-cell fields: contact pressure (Pa) and real-area fraction from the spacing (m).
+/// Works on 1-D (flattened) and 2-D Views through the two operator() overloads.
+template <class SpacingView, class OutView>
+struct ContactPressureFunctor {
+  SpacingView spacing_m;
+  OutView pressure_Pa;
+  OutView area_fraction;  ///< may be empty (extent 0): then not written
+  TableView coef;
+  ContactTableParams p;
+  ContactScales s;
+  bool write_area = false;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double gp, ga;
+    contact_integrals(coef, p, spacing_m(i) * s.inv_sigma, gp, ga);
+    pressure_Pa(i) = s.pressure_scale_Pa * gp;
+    if (write_area) area_fraction(i) = s.area_scale * ga;
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    double gp, ga;
+    contact_integrals(coef, p, spacing_m(i, j) * s.inv_sigma, gp, ga);
+    pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
+    if (write_area) area_fraction(i, j) = s.area_scale * ga;
+  }
+};
+
+/// Sums gathered by ContactReduceFunctor (one small struct comes back to the host).
+struct ContactSums {
+  double force_N = 0.0;          ///< sum p dA
+  double pitch_moment_Nm = 0.0;  ///< sum p (x_g - x) dA
+  double roll_moment_Nm = 0.0;   ///< sum p (y_g - y) dA
+  double force_spacing_Nm = 0.0; ///< sum p d dA (friction arm correction)
+  double real_area_m2 = 0.0;     ///< sum (A_r/A) dA
+  long cells_in_contact = 0;     ///< cells with p > 0
+  long bad_cells = 0;            ///< cells whose spacing is not finite
+};
+
+/// Force, moments and area of the contact pressure over a field of control volumes.
+/// With WritePressure the per-cell pressure (Pa) is stored as well (snapshots).
+template <bool WritePressure>
+struct ContactReduceFunctor {
+  using value_type = ContactSums;
+  ConstView2D spacing_m;
+  ConstView1D centre_x_m, centre_y_m, width_x_m, width_y_m;
+  View2D pressure_Pa;  ///< used only when WritePressure
+  TableView coef;
+  ContactTableParams p;
+  ContactScales s;
+  double x_g_m = 0.0, y_g_m = 0.0;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, value_type& sum) const {
+    const double d = spacing_m(i, j);
+    double gp, ga;
+    contact_integrals(coef, p, d * s.inv_sigma, gp, ga);
+    if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
+    if (!kmath::isfinite(d)) {
+      sum.bad_cells += 1;
+      return;
+    }
+    if (gp > 0.0) {
+      const double dA = width_x_m(i) * width_y_m(j);
+      const double f = s.pressure_scale_Pa * gp * dA;
+      sum.force_N += f;
+      sum.pitch_moment_Nm += f * (x_g_m - centre_x_m(i));
+      sum.roll_moment_Nm += f * (y_g_m - centre_y_m(j));
+      sum.force_spacing_Nm += f * d;
+      sum.real_area_m2 += s.area_scale * ga * dA;
+      sum.cells_in_contact += 1;
+    }
+  }
+  KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v = value_type(); }
+  KOKKOS_INLINE_FUNCTION void join(value_type& a, const value_type& b) const { add(a, b); }
+  KOKKOS_INLINE_FUNCTION void join(volatile value_type& a, const volatile value_type& b) const {
+    add(a, b);
+  }
+
+ private:
+  template <class A, class B>
+  KOKKOS_INLINE_FUNCTION static void add(A& a, const B& b) {
+    a.force_N += b.force_N;
+    a.pitch_moment_Nm += b.pitch_moment_Nm;
+    a.roll_moment_Nm += b.roll_moment_Nm;
+    a.force_spacing_Nm += b.force_spacing_Nm;
+    a.real_area_m2 += b.real_area_m2;
+    a.cells_in_contact += b.cells_in_contact;
+    a.bad_cells += b.bad_cells;
+  }
+};
+
+}  // namespace liftoff

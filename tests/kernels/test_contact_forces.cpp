@@ -1,0 +1,188 @@
+// Contact force, moments, friction and real area over a slider's control volumes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "solver/contact.hpp"
+#include "solver/error.hpp"
+#include "tests/kernels/test_contact_reference.hpp"
+
+namespace {
+using namespace liftoff;
+namespace ref = liftoff::test::contact_ref;
+
+// Node-centred control volumes of a uniform grid (as solver/grid.hpp builds them): nodes
+// i L/(n-1), faces midway, half cells at the edges; centres are the CV midpoints.
+struct Axis {
+  View1D centre, width;
+  std::vector<double> c, w;
+};
+Axis make_axis(int n, double extent) {
+  Axis a;
+  std::vector<double> f(n + 1);
+  f[0] = 0.0;
+  f[n] = extent;
+  for (int i = 1; i < n; ++i) f[i] = (i - 0.5) * extent / (n - 1);
+  a.centre = View1D("c", n);
+  a.width = View1D("w", n);
+  auto hc = Kokkos::create_mirror_view(a.centre);
+  auto hw = Kokkos::create_mirror_view(a.width);
+  for (int i = 0; i < n; ++i) {
+    a.c.push_back(0.5 * (f[i] + f[i + 1]));
+    a.w.push_back(f[i + 1] - f[i]);
+    hc(i) = a.c.back();
+    hw(i) = a.w.back();
+  }
+  Kokkos::deep_copy(a.centre, hc);
+  Kokkos::deep_copy(a.width, hw);
+  return a;
+}
+template <class F>
+View2D make_spacing(const Axis& x, const Axis& y, F f) {
+  const int nx = static_cast<int>(x.c.size()), ny = static_cast<int>(y.c.size());
+  View2D s("spacing", nx, ny);
+  auto h = Kokkos::create_mirror_view(s);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) h(i, j) = f(x.c[i], y.c[j]);
+  Kokkos::deep_copy(s, h);
+  return s;
+}
+ContactForces eval(const AsperityContact& m, const View2D& s, const Axis& x, const Axis& y,
+                   double xg, double yg, double hcg, double skew, double mu,
+                   View2D out = View2D()) {
+  return m.evaluate(s, x.centre, y.centre, x.width, y.width, xg, yg, hcg, skew, mu, out);
+}
+
+const double L = 1.25e-3, W = 1.0e-3;
+
+// Flat slider at uniform separation: F = L W p_c(d), moments about an off-centre cg exact,
+// real area = L W (A_r/A), every cell in contact; the optional pressure output sums to F.
+void flat_slider_uniform_separation() {
+  for (double w : {0.1, 10.0, -1.0}) {
+    const Contact c = w > 0 ? ref::ceb_case(w) : ref::gw_case();
+    const AsperityContact m(c);
+    const Axis x = make_axis(41, L), y = make_axis(33, W);
+    for (double h : {-2.0, 0.5, 3.0}) {
+      const double d = h * c.sigma_m;
+      const View2D s = make_spacing(x, y, [d](double, double) { return d; });
+      const double xg = 0.3 * L, yg = 0.7 * W;
+      View2D p("p", 41, 33);
+      const ContactForces f = eval(m, s, x, y, xg, yg, 0.0, 0.0, 0.0, p);
+      const auto r = ref::ceb(c, d);
+      EXPECT_LE(std::fabs(f.force_N / (L * W * r.pressure_Pa) - 1.0), 1e-6) << w << " " << h;
+      EXPECT_LE(std::fabs(f.real_area_m2 / (L * W * r.area_fraction) - 1.0), 1e-6);
+      // sum w_i (x_g - c_i) = x_g L - L^2/2 exactly
+      EXPECT_NEAR(f.pitch_moment_Nm, f.force_N / L * (xg * L - 0.5 * L * L), 1e-12 * f.force_N * L);
+      EXPECT_NEAR(f.roll_moment_Nm, f.force_N / W * (yg * W - 0.5 * W * W), 1e-12 * f.force_N * W);
+      EXPECT_EQ(f.cells_in_contact, 41 * 33);
+      EXPECT_EQ(f.friction_N, 0.0);
+      auto hp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p);
+      double sum = 0;
+      for (int i = 0; i < 41; ++i)
+        for (int j = 0; j < 33; ++j) sum += hp(i, j) * x.w[i] * y.w[j];
+      EXPECT_NEAR(sum, f.force_N, 1e-12 * f.force_N);
+    }
+  }
+}
+
+// Tilted slider: the moment equals the analytic integral, computed here by adaptive quadrature
+// of p_c along the tilt. The grid sum is the midpoint rule on each CV; its error
+// sum w^3/24 |f''| is below 4e-6 of F L for these tilts (G''/G <= h^2 <= 21, 4 sigma over L,
+// 2001 nodes), the table's below 1e-6.
+void tilted_slider_moments() {
+  const Contact c = ref::ceb_case(1.0);
+  const AsperityContact m(c);
+  const double sig = c.sigma_m;
+  const int n = 2001;
+  // pitch: spacing 0.5 sigma at the trailing edge, 4.5 sigma at the leading edge
+  {
+    const Axis x = make_axis(n, L), y = make_axis(3, W);
+    auto dfun = [&](double xx) { return sig * (0.5 + 4.0 * (L - xx) / L); };
+    const View2D s = make_spacing(x, y, [&](double xx, double) { return dfun(xx); });
+    const double xg = 0.5 * L, yg = 0.5 * W;
+    const ContactForces f = eval(m, s, x, y, xg, yg, 0.0, 0.0, 0.0);
+    const double P = W * L * ref::integrate([&](double u) { return ref::ceb(c, dfun(u * L)).pressure_Pa; }, 0.0, 1.0, 1e-10);
+    const double Px = W * L * L * ref::integrate([&](double u) { return u * ref::ceb(c, dfun(u * L)).pressure_Pa; }, 0.0, 1.0, 1e-10);
+    const double M = xg * P - Px;
+    EXPECT_LE(std::fabs(f.force_N - P), 5e-6 * P);
+    EXPECT_LE(std::fabs(f.pitch_moment_Nm - M), 5e-6 * P * L) << f.pitch_moment_Nm << " vs " << M;
+    EXPECT_LT(f.pitch_moment_Nm, 0.0);  // load near the trailing edge lowers the pitch
+    EXPECT_LE(std::fabs(f.roll_moment_Nm), 1e-12 * P * W);
+  }
+  // roll: spacing 0.2 sigma at y = W, 10.2 sigma at y = 0 (4001 nodes); part of the slider (beyond
+  // h_hi = 8.5 sigma) is out of contact
+  {
+    const Axis x = make_axis(3, L), y = make_axis(2 * n - 1, W);
+    auto dfun = [&](double yy) { return sig * (0.2 + 10.0 * (W - yy) / W); };
+    const View2D s = make_spacing(x, y, [&](double, double yy) { return dfun(yy); });
+    const double xg = 0.5 * L, yg = 0.4 * W;
+    const ContactForces f = eval(m, s, x, y, xg, yg, 0.0, 0.0, 0.0);
+    const double P = L * W * ref::integrate([&](double u) { return ref::ceb(c, dfun(u * W)).pressure_Pa; }, 0.0, 1.0, 1e-10);
+    const double Py = L * W * W * ref::integrate([&](double u) { return u * ref::ceb(c, dfun(u * W)).pressure_Pa; }, 0.0, 1.0, 1e-10);
+    EXPECT_LE(std::fabs(f.force_N - P), 5e-6 * P);
+    EXPECT_LE(std::fabs(f.roll_moment_Nm - (yg * P - Py)), 5e-6 * P * W);
+    int expect_cells = 0;
+    for (double yy : y.c) expect_cells += dfun(yy) / sig < m.table_params().h_hi ? 3 : 0;
+    EXPECT_EQ(f.cells_in_contact, expect_cells);
+    EXPECT_LT(f.cells_in_contact, 3 * (2 * n - 1));
+  }
+}
+
+// Friction gamma F along the disk velocity U (cos skew, -sin skew) at the disk plane, a
+// distance h_cg + d below the cg: pitch moment -gamma F (h_cg + d) cos skew (it lowers the
+// pitch, lifting the trailing edge, as in the paper's start-up), roll moment
+// +gamma F (h_cg + d) sin skew.
+void friction_moments() {
+  const Contact c = ref::ceb_case(1.0);
+  const AsperityContact m(c);
+  const Axis x = make_axis(21, L), y = make_axis(17, W);
+  const double d = 0.5 * c.sigma_m, hcg = 0.215e-3, mu = 0.3;
+  const View2D s = make_spacing(x, y, [d](double, double) { return d; });
+  const double pi = ref::kPi;
+  const ContactForces f0 = eval(m, s, x, y, 0.5 * L, 0.5 * W, hcg, 0.0, mu);
+  const double F = f0.force_N, arm = hcg + d;
+  ASSERT_GT(F, 0.0);
+  EXPECT_NEAR(f0.friction_N, mu * F, 1e-14 * F);
+  EXPECT_NEAR(f0.friction_pitch_moment_Nm, -mu * F * arm, 1e-12 * mu * F * arm);
+  EXPECT_LT(f0.friction_pitch_moment_Nm, 0.0);
+  EXPECT_LE(std::fabs(f0.friction_roll_moment_Nm), 1e-15 * F * arm);
+  const ContactForces f90 = eval(m, s, x, y, 0.5 * L, 0.5 * W, hcg, 0.5 * pi, mu);
+  EXPECT_NEAR(f90.friction_roll_moment_Nm, mu * F * arm, 1e-12 * mu * F * arm);
+  EXPECT_GT(f90.friction_roll_moment_Nm, 0.0);
+  EXPECT_LE(std::fabs(f90.friction_pitch_moment_Nm), 1e-15 * F * arm);
+  EXPECT_NEAR(f90.force_N, F, 1e-15 * F);
+  const ContactForces f30 = eval(m, s, x, y, 0.5 * L, 0.5 * W, hcg, pi / 6.0, mu);
+  EXPECT_NEAR(std::hypot(f30.friction_pitch_moment_Nm, f30.friction_roll_moment_Nm), mu * F * arm,
+              1e-12 * mu * F * arm);
+  EXPECT_NEAR(f30.friction_roll_moment_Nm / -f30.friction_pitch_moment_Nm, std::tan(pi / 6.0), 1e-12);
+  // the arm follows the local separation: interference shortens it
+  const double dn = -2.0 * c.sigma_m;
+  const View2D sn = make_spacing(x, y, [dn](double, double) { return dn; });
+  const ContactForces fn = eval(m, sn, x, y, 0.5 * L, 0.5 * W, hcg, 0.0, mu);
+  EXPECT_NEAR(fn.friction_pitch_moment_Nm, -mu * fn.force_N * (hcg + dn), 1e-12 * mu * fn.force_N * hcg);
+}
+
+// Far above the disk (d > h_hi sigma) nothing is in contact; a non-finite spacing is reported, not summed.
+void no_contact_and_bad_spacing() {
+  const Contact c = ref::ceb_case(1.0);
+  const AsperityContact m(c);
+  const Axis x = make_axis(9, L), y = make_axis(9, W);
+  const View2D s = make_spacing(x, y, [](double, double) { return 30e-9; });  // 10 sigma
+  const ContactForces f = eval(m, s, x, y, 0.5 * L, 0.5 * W, 1e-4, 0.1, 0.2);
+  EXPECT_EQ(f.force_N, 0.0);
+  EXPECT_EQ(f.cells_in_contact, 0);
+  EXPECT_EQ(f.real_area_m2, 0.0);
+  EXPECT_EQ(f.friction_pitch_moment_Nm, 0.0);
+  const View2D b = make_spacing(x, y, [](double xx, double) { return xx > 1e-4 ? 1e-9 : std::nan(""); });
+  EXPECT_THROW(eval(m, b, x, y, 0.5 * L, 0.5 * W, 1e-4, 0.0, 0.2), Error);
+  // mismatched Views
+  const Axis y2 = make_axis(8, W);
+  EXPECT_THROW(eval(m, s, x, y2, 0.5 * L, 0.5 * W, 1e-4, 0.0, 0.2), Error);
+}
+}  // namespace
+
+TEST(ContactForces, FlatSliderUniformSeparation) { flat_slider_uniform_separation(); }
+TEST(ContactForces, TiltedSliderMoments) { tilted_slider_moments(); }
+TEST(ContactForces, FrictionMoments) { friction_moments(); }
+TEST(ContactForces, NoContactAndBadSpacing) { no_contact_and_bad_spacing(); }
