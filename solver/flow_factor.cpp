@@ -1,0 +1,237 @@
+#include "solver/flow_factor.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "solver/error.hpp"
+
+#if LIFTOFF_HAVE_QUADMATH
+extern "C" {
+#include <quadmath.h>
+}
+#endif
+
+namespace liftoff {
+namespace {
+
+constexpr double kSqrtPi = 1.7724538509055160273;
+
+// The closed form loses many digits to cancellation at small D (c11, c12, c22 all vanish as
+// D -> 0 and q - 1/D cancels too: roughly eps / D^4). In double the noise reaches 3e-5 near
+// D = 2e-3 and 1e-6 in long double at D = 1e-3, so the branches are evaluated in quad
+// precision (__float128, libquadmath) where available: ~1e-14 down to D = 1e-5. Without it
+// (LIFTOFF_HAVE_QUADMATH = 0) long double is used and the table below D ~ 0.01 is good to
+// ~1e-6 only.
+#if LIFTOFF_HAVE_QUADMATH
+using Real = __float128;
+const Real kSqrtPiL = strtoflt128("1.772453850905516027298167483341145", nullptr);
+const Real kPiL = strtoflt128("3.141592653589793238462643383279503", nullptr);
+const Real kEulerGamma = strtoflt128("0.5772156649015328606065120900824024", nullptr);
+Real rlog(Real x) { return logq(x); }
+Real rexp(Real x) { return expq(x); }
+Real rsqrt(Real x) { return sqrtq(x); }
+Real rpow(Real x, Real y) { return powq(x, y); }
+#else
+using Real = long double;
+const Real kSqrtPiL = 1.772453850905516027298167483341145L;
+const Real kPiL = 3.141592653589793238462643383279503L;
+const Real kEulerGamma = 0.5772156649015328606065120900824024L;
+Real rlog(Real x) { return std::log(x); }
+Real rexp(Real x) { return std::exp(x); }
+Real rsqrt(Real x) { return std::sqrt(x); }
+Real rpow(Real x, Real y) { return std::pow(x, y); }
+#endif
+
+struct SeriesCoefficients {
+  Real a[12], b[12];
+  SeriesCoefficients() {
+    a[0] = b[0] = 0.0;
+    a[1] = 0.0;
+    a[2] = -1.0;
+    b[1] = -kSqrtPiL;
+    b[2] = 1.5L * (1.0L - kEulerGamma);
+    for (int i = 3; i <= 11; ++i) {
+      const Real d = static_cast<Real>(i) * (i - 1) * (i - 2);
+      a[i] = -2.0L * a[i - 2] / d;
+      b[i] = (-2.0L * b[i - 2] - (3.0L * i * i - 6.0L * i + 2.0L) * a[i]) / d;
+    }
+  }
+};
+
+Real closed_form(Real D, Real f0, Real f1, Real f2) {
+  const Real sp = kSqrtPiL;
+  const Real D2 = D * D;
+  const Real c11 = 8.0L - D2 * D * (sp / 12.0L - D / 16.0L) - 2.0L * D * (4.0L + D2) * f0 -
+                   (16.0L + D2 * (8.0L + D2 / 8.0L)) * f1 - D * (16.0L + D2) * f2;
+  const Real c22 = 1.0L - 2.0L * f1;
+  const Real c12 = 2.0L - 0.5L * sp * D + D2 / 4.0L - 2.0L * D * f0 - (4.0L + D2 / 2.0L) * f1 -
+                   2.0L * D * f2;
+  const Real delta = c11 * c22 - c12 * c12;
+  const Real q = (sp / delta) * (c11 - D2 * (c12 / 6.0L - D2 * c22 / 144.0L));
+  return q - 1.0L / D;
+}
+
+Real series_ld(Real D) {
+  static const SeriesCoefficients c;
+  const Real L = rlog(D);
+  Real S0 = 0.0L, S1 = 0.0L, S2 = 0.0L;
+  for (int i = 11; i >= 1; --i) {
+    const Real ci = Real(1) / (Real(1) + Real(i));
+    const Real a = c.a[i], b = c.b[i];
+    S0 = ((L * i + 1.0L) * a + i * b + S0) * (i > 1 ? D : 1.0L);
+    S1 = (a * L + b + S1) * D;
+    S2 = (ci * ((L - ci) * a + b) + S2) * D;
+  }
+  const Real f0 = -S0 / 2.0L, f1 = (S1 + 1.0L) / 2.0L,
+             f2 = kSqrtPiL / 4.0L - (S2 + 1.0L) * D / 2.0L;
+  return closed_form(D, f0, f1, f2);
+}
+
+Real asymptotic_ld(Real D) {
+  const Real v = 3.0L * rpow(D / Real(2), Real(2) / Real(3));
+  const Real v1 = 12.0L * v, v2 = 24.0L * v * v1, v3 = 36.0L * v * v2, v4 = 48.0L * v * v3,
+             v5 = 60.0L * v * v4;
+  const Real e = rsqrt(kPiL / 3.0L) * rexp(-v);
+  const Real f0 =
+      e * (1.0L - 1.0L / v1 + 25.0L / v2 - 1225.0L / v3 + 89425.0L / v4 - 7263025.0L / v5);
+  const Real f1 = e * rsqrt(v / 3.0L) *
+                  (1.0L + 5.0L / v1 - 35.0L / v2 + 665.0L / v3 + 9625.0L / v4 - 9284275.0L / v5);
+  const Real f2 = e * (v / 3.0L) *
+                  (1.0L + 17.0L / v1 - 35.0L / v2 + 1925.0L / v3 - 175175.0L / v4 +
+                   22247225.0L / v5);
+  return closed_form(D, f0, f1, f2);
+}
+
+}  // namespace
+
+double fk_poiseuille_series(double D) {
+  LIFTOFF_REQUIRE(D > 0.0 && std::isfinite(D), "FK series needs D > 0, got " + std::to_string(D));
+  return static_cast<double>(series_ld(D));
+}
+
+double fk_poiseuille_asymptotic(double D) {
+  LIFTOFF_REQUIRE(D > 0.0 && std::isfinite(D),
+                  "FK asymptote needs D > 0, got " + std::to_string(D));
+  return static_cast<double>(asymptotic_ld(D));
+}
+
+double fk_poiseuille_exact(double D) {
+  LIFTOFF_REQUIRE(D > 0.0 && std::isfinite(D), "FK formula needs D > 0, got " + std::to_string(D));
+  if (D <= kFkBlendLow) return static_cast<double>(series_ld(D));
+  if (D >= kFkBlendHigh) return static_cast<double>(asymptotic_ld(D));
+  const Real t = rlog(static_cast<Real>(D) / kFkBlendLow) /
+                 rlog(static_cast<Real>(kFkBlendHigh) / kFkBlendLow);
+  const Real w = t * t * t * (10.0L + t * (-15.0L + 6.0L * t));  // C2 smoothstep
+  return static_cast<double>((1.0L - w) * series_ld(D) + w * asymptotic_ld(D));
+}
+
+FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, double user_beta,
+                            double user_gamma, const FlowFactorTableSpec& spec) {
+  LIFTOFF_REQUIRE(kappa >= 0.0 && std::isfinite(kappa),
+                  "flow factor: lambda/h_m must be >= 0, got " + std::to_string(kappa));
+  FlowFactor ff;
+  ff.slip = slip;
+  FlowFactorHost m;
+  m.kappa = kappa;
+  switch (slip) {
+    case SlipModel::Continuum:
+      m.kind = static_cast<int>(FlowFactorKind::Continuum);
+      break;
+    case SlipModel::FirstOrder:
+      LIFTOFF_REQUIRE(accommodation > 0.0 && accommodation <= 2.0,
+                      "flow factor: accommodation must be in (0, 2]");
+      m.kind = static_cast<int>(FlowFactorKind::Polynomial);
+      m.c1 = 6.0 * (2.0 - accommodation) / accommodation;
+      break;
+    case SlipModel::SecondOrder:
+      m.kind = static_cast<int>(FlowFactorKind::Polynomial);
+      m.c1 = 6.0;
+      m.c2 = 6.0;
+      break;
+    case SlipModel::UserPolynomial:
+      m.kind = static_cast<int>(FlowFactorKind::Polynomial);
+      m.c1 = user_beta;
+      m.c2 = user_gamma;
+      break;
+    case SlipModel::FukuiKaneko:
+      m.kind = static_cast<int>(FlowFactorKind::FukuiKaneko);
+      break;
+  }
+  if (slip == SlipModel::FukuiKaneko && kappa == 0.0) {
+    m.kind = static_cast<int>(FlowFactorKind::Continuum);  // lambda -> 0 is the continuum
+  }
+  if (m.kind == static_cast<int>(FlowFactorKind::FukuiKaneko)) {
+    LIFTOFF_REQUIRE(spec.D_min > 0.0 && spec.D_max > 10.0 * spec.D_min && spec.ds > 0.0,
+                    "flow factor: bad table spec");
+    m.D0 = 0.5 * kSqrtPi / kappa;
+    const double s0 = std::log(spec.D_min), s1 = std::log(spec.D_max);
+    const int n = static_cast<int>(std::ceil((s1 - s0) / spec.ds)) + 1;
+    const double ds = (s1 - s0) / (n - 1);
+    Kokkos::View<double*, HostSpace> hR("liftoff::FlowFactor::R_host", n),
+        hdR("liftoff::FlowFactor::dR_host", n);
+    auto Rof = [](double s) {
+      const double D = std::exp(s);
+      return fk_poiseuille_exact(D) - D / 6.0;
+    };
+    ff.table_s.resize(n);
+    const double h = 1e-3;  // 4th-order central difference: error ~ h^4 R^(5)/30 ~ 1e-14
+    for (int k = 0; k < n; ++k) {
+      const double s = s0 + k * ds;
+      ff.table_s[k] = s;
+      hR(k) = Rof(s);
+      hdR(k) = (8.0 * (Rof(s + h) - Rof(s - h)) - (Rof(s + 2 * h) - Rof(s - 2 * h))) / (12.0 * h);
+    }
+    m.s0 = s0;
+    m.ds = ds;
+    m.inv_ds = 1.0 / ds;
+    m.n = n;
+    const double Dmax = std::exp(s0 + (n - 1) * ds);
+    m.hi_B = -Dmax * hdR(n - 1);
+    m.hi_A = hR(n - 1) - m.hi_B / Dmax;
+    View1D dR("liftoff::FlowFactor::R", n), ddR("liftoff::FlowFactor::dR", n);
+    Kokkos::deep_copy(dR, hR);
+    Kokkos::deep_copy(ddR, hdR);
+    m.R = hR;
+    m.dR = hdR;
+    FlowFactorDevice d;
+    d.kind = m.kind;
+    d.kappa = m.kappa;
+    d.c1 = m.c1;
+    d.c2 = m.c2;
+    d.D0 = m.D0;
+    d.R = dR;
+    d.dR = ddR;
+    d.s0 = m.s0;
+    d.ds = m.ds;
+    d.inv_ds = m.inv_ds;
+    d.n = m.n;
+    d.hi_A = m.hi_A;
+    d.hi_B = m.hi_B;
+    ff.device = d;
+  } else {
+    FlowFactorDevice d;
+    d.kind = m.kind;
+    d.kappa = m.kappa;
+    d.c1 = m.c1;
+    d.c2 = m.c2;
+    ff.device = d;
+  }
+  ff.host = m;
+  return ff;
+}
+
+FlowFactor make_flow_factor(const Air& air, double reference_height_m,
+                            const FlowFactorTableSpec& spec) {
+  LIFTOFF_REQUIRE(reference_height_m > 0.0, "flow factor: reference height must be > 0");
+  return make_flow_factor(air.slip, air.mean_free_path_m / reference_height_m, air.accommodation,
+                          air.user_beta, air.user_gamma, spec);
+}
+
+void evaluate_flow_factor(const FlowFactor& ff, ConstView1D zeta, View1D qhat, View1D g) {
+  EvaluateFlowFactor f{ff.device, zeta, qhat, g};
+  Kokkos::parallel_for("liftoff::FlowFactor::evaluate",
+                       RangePolicy(0, static_cast<int>(zeta.extent(0))), f);
+  Kokkos::fence();
+}
+
+}  // namespace liftoff
