@@ -56,9 +56,8 @@ if(NOT LIFTOFF_ENABLE_RENDER STREQUAL "OFF")
     message(FATAL_ERROR "LIFTOFF_ENABLE_RENDER=ON but OSMesa (libosmesa6-dev) was not found")
   endif()
 endif()
-if(LIFTOFF_HAVE_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
-  add_subdirectory(render)
-endif()
+# render/: PNG writing and colour maps always; the OSMesa renderer when LIFTOFF_HAVE_RENDER.
+add_subdirectory(render)
 target_compile_definitions(liftoff PUBLIC LIFTOFF_HAVE_RENDER=$<BOOL:${LIFTOFF_HAVE_RENDER}>)
 
 # optional MPI

@@ -9,3 +9,11 @@ function(liftoff_add_perf name)
   set_tests_properties(${name} PROPERTIES LABELS perf TIMEOUT 600
     ENVIRONMENT "OMP_PROC_BIND=false")
 endfunction()
+
+# Geometry rasterisation (reads the CML pico sample, so it needs the rail.dat reader).
+get_target_property(_lo_perf_sources liftoff SOURCES)
+if(_lo_perf_sources MATCHES "cml_reader\\.cpp")
+  liftoff_add_perf(perf_geometry SOURCES perf_geometry.cpp)
+endif()
+# Contact table kernel vs per-cell quadrature and a plain copy (perf/RESULTS.md).
+liftoff_add_perf(perf_contact SOURCES perf_contact.cpp)

@@ -40,7 +40,6 @@ void SliderShape::RowScratch::reserve(int n_points, int max_vertices) {
     owner.resize(n_points);
     in_s.resize(n_points);
     in_v.resize(n_points);
-    out_min.resize(n_points);
   }
 }
 
@@ -152,6 +151,7 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
       e.x0 = std::min(a.x, b.x) - reach, e.x1 = std::max(a.x, b.x) + reach;
       e.y0 = std::min(a.y, b.y) - reach, e.y1 = std::max(a.y, b.y) + reach;
       edge_index[v] = static_cast<int>(wall_edges_.size());
+      if (wp.distance_m.front() < 0.0) has_inner_bands_ = true;
       wall_edges_.push_back(e);
     }
     // Rounded convex corners between two flagged edges (neighbours found over repeated vertices).
@@ -194,7 +194,7 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
   }
 }
 
-double SliderShape::wall_value(int wall, double d) const {
+inline double SliderShape::wall_value(int wall, double d) const {
   const WallProfile& wp = slider_.walls[wall];
   const std::vector<double>& dist = wp.distance_m;
   const std::vector<double>& dep = wp.depth_m;
@@ -254,42 +254,56 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
     else
       out[i] = rails_[o].depth;
   }
-  // 3. Wall profiles, restricted to the bounding boxes of the edge bands.
-  bool walls_touch = false;
+  // 3. Wall profiles, restricted to the bounding boxes of the edge bands. First the bands inside
+  // the owning rail (walls whose first distance is negative) replace the rail's level, nearest
+  // edge first; then the bands outside their rail keep the shallower of profile and underlying.
+  if (has_inner_bands_) {
+    bool touched = false;
+    for (const WallEdge& e : wall_edges_) {
+      const WallProfile& wp = slider_.walls[e.wall];
+      const double dmin = wp.distance_m.front();
+      if (dmin >= 0.0 || y < e.y0 || y > e.y1) continue;
+      const int lo = static_cast<int>(std::lower_bound(xs, xs + n, e.x0) - xs);
+      const int hi = static_cast<int>(std::upper_bound(xs, xs + n, e.x1) - xs);
+      if (lo >= hi) continue;
+      if (!touched) {
+        touched = true;
+        std::fill(scr.in_s.begin(), scr.in_s.begin() + n, -kInf);
+      }
+      const double py = y - e.ay;
+      for (int i = lo; i < hi; ++i) {
+        if (owner[i] != e.rail) continue;
+        const double px = xs[i] - e.ax;
+        const double t = px * e.ux + py * e.uy;
+        const double sd = px * e.nx + py * e.ny;
+        if (t < 0.0 || t > e.len || sd > 0.0 || sd < dmin) continue;
+        if (sd > scr.in_s[i]) {
+          scr.in_s[i] = sd;
+          scr.in_v[i] = wall_value(e.wall, sd);
+        }
+      }
+    }
+    if (touched)
+      for (int i = 0; i < n; ++i)
+        if (scr.in_s[i] > -kInf) out[i] = scr.in_v[i];
+  }
   for (const WallEdge& e : wall_edges_) {
     if (y < e.y0 || y > e.y1) continue;
     const int lo = static_cast<int>(std::lower_bound(xs, xs + n, e.x0) - xs);
     const int hi = static_cast<int>(std::upper_bound(xs, xs + n, e.x1) - xs);
-    if (lo >= hi) continue;
-    if (!walls_touch) {
-      walls_touch = true;
-      std::fill(scr.in_s.begin(), scr.in_s.begin() + n, -kInf);
-      std::fill(scr.out_min.begin(), scr.out_min.begin() + n, kInf);
-    }
-    const WallProfile& wp = slider_.walls[e.wall];
-    const double dmin = wp.distance_m.front(), dmax = wp.distance_m.back();
+    const double dmax = slider_.walls[e.wall].distance_m.back();
     const double py = y - e.ay;
     for (int i = lo; i < hi; ++i) {
-      const int o = owner[i];
-      if (o > e.rail) continue;  // a later rail covers the point
+      if (owner[i] >= e.rail) continue;  // inside this rail, or a later rail covers the point
       const double px = xs[i] - e.ax;
       const double t = px * e.ux + py * e.uy;
-      const double s = px * e.nx + py * e.ny;
-      if (o == e.rail) {
-        // Inside the rail: the band between the inner offset line (dmin < 0) and the edge.
-        if (dmin >= 0.0 || t < 0.0 || t > e.len || s > 0.0 || s < dmin) continue;
-        if (s > scr.in_s[i]) {
-          scr.in_s[i] = s;
-          scr.in_v[i] = wall_value(e.wall, s);
-        }
-        continue;
-      }
-      // Outside the rail: perpendicular distance in the strip, distance to the vertex in the
-      // wedge of a rounded convex corner.
+      const double sd = px * e.nx + py * e.ny;
+      // Perpendicular distance in the edge's strip; distance to the vertex in the wedge of a
+      // rounded convex corner.
       double d;
       if (t >= 0.0 && t <= e.len) {
-        if (s < 0.0) continue;
-        d = s;
+        if (sd < 0.0) continue;
+        d = sd;
       } else if (t > e.len) {
         if (!e.round_end) continue;
         const double qx = xs[i] - e.bx, qy = y - e.by;
@@ -302,13 +316,7 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
       }
       if (d > dmax) continue;
       const double v = wall_value(e.wall, d);
-      if (v < scr.out_min[i]) scr.out_min[i] = v;
-    }
-  }
-  if (walls_touch) {
-    for (int i = 0; i < n; ++i) {
-      double v = scr.in_s[i] > -kInf ? scr.in_v[i] : out[i];
-      out[i] = v < scr.out_min[i] ? v : scr.out_min[i];
+      if (v < out[i]) out[i] = v;
     }
   }
   // 4. Taper (only deepens), then crown, camber and twist (move the surface toward the disk).
@@ -318,11 +326,12 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
   const double camber = 4.0 * sl.camber_m * eta * (1.0 - eta);
   const double twist_y = 4.0 * sl.twist_m * (eta - 0.5);
   const double c4 = 4.0 * sl.crown_m;
+  const double inv_l = 1.0 / sl.length_m;
   for (int i = 0; i < n; ++i) {
     const double x = xs[i];
     double v = out[i];
     if (x < xt) v = std::max(v, ht * xt * (1.0 - x / xt));
-    const double xi = x / sl.length_m;
+    const double xi = x * inv_l;
     out[i] = v - (c4 * xi * (1.0 - xi) + camber + twist_y * (xi - 0.5));
   }
 }
@@ -362,6 +371,7 @@ struct RasterRows {
   std::vector<SliderShape::RowScratch>* scratch;
   std::vector<std::vector<double>>* row_buf;  // per chunk: values (nx s) + faces (nx + 1)
   std::vector<std::vector<int>>* own_buf;
+  std::vector<std::vector<double>>* acc_buf;  // per chunk: CV row sums (nx) + x-face sums (nx + 1)
   std::vector<double>* painted;  // (ny) x (nrails + 1) per CV row
   int chunk_rows;
   int n_items;
@@ -380,27 +390,38 @@ struct RasterRows {
     const int j0 = c * chunk_rows, j1 = std::min(n_items, j0 + chunk_rows);
     for (int j = j0; j < j1; ++j) {
       if (j < ny) {
-        for (int i = 0; i < nx; ++i) cv(i, j) = 0.0;
-        for (int i = 0; i <= nx; ++i) xface(i, j) = 0.0;
+        // Row accumulators (contiguous; the LayoutRight views are strided along i).
+        double* cv_row = (*acc_buf)[c].data();
+        double* xf_row = cv_row + nx;
+        std::fill(cv_row, cv_row + 2 * nx + 1, 0.0);
         double* area = painted->data() + static_cast<size_t>(j) * nown;
         const double wy = grid->y.cv_width(j) * inv_s;
         for (int l = 0; l < s; ++l) {
           const double y = (*ys)[static_cast<size_t>(j) * s + l];
           shape->recess_row(y, xsp, nxs, val, own, scr);
           for (int i = 0; i < nx; ++i) {
+            const double* v = val + i * s;
+            const int* o = own + i * s;
             double sum = 0.0;
-            const double w = grid->x.cv_width(i) * inv_s * wy;
+            bool one_owner = true;
             for (int k = 0; k < s; ++k) {
-              sum += val[i * s + k];
-              area[own[i * s + k] + 1] += w;
+              sum += v[k];
+              one_owner = one_owner && o[k] == o[0];
             }
-            cv(i, j) += sum;
+            cv_row[i] += sum;
+            // Painted areas: most CVs lie under one polygon.
+            const double w = grid->x.cv_width(i) * inv_s * wy;
+            if (one_owner) {
+              area[o[0] + 1] += w * s;
+            } else {
+              for (int k = 0; k < s; ++k) area[o[k] + 1] += w;
+            }
           }
           shape->recess_row(y, xf, nx + 1, fval, nullptr, scr);
-          for (int i = 0; i <= nx; ++i) xface(i, j) += fval[i];
+          for (int i = 0; i <= nx; ++i) xf_row[i] += fval[i];
         }
-        for (int i = 0; i < nx; ++i) cv(i, j) *= inv_s2;
-        for (int i = 0; i <= nx; ++i) xface(i, j) *= inv_s;
+        for (int i = 0; i < nx; ++i) cv(i, j) = cv_row[i] * inv_s2;
+        for (int i = 0; i <= nx; ++i) xface(i, j) = xf_row[i] * inv_s;
       }
       shape->recess_row(grid->y.face_m[j], xsp, nxs, val, nullptr, scr);
       for (int i = 0; i < nx; ++i) {
@@ -482,9 +503,10 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   Clearance c;
   c.grid = grid;
   c.subsamples = s;
-  c.h_recess_cv = HostView2D("liftoff::Clearance::recess_cv", nx, ny);
-  c.h_recess_xface = HostView2D("liftoff::Clearance::recess_xface", nx + 1, ny);
-  c.h_recess_yface = HostView2D("liftoff::Clearance::recess_yface", nx, ny + 1);
+  // Every entry is written by the rasteriser: no zero fill.
+  c.h_recess_cv = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_cv"), nx, ny);
+  c.h_recess_xface = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_xface"), nx + 1, ny);
+  c.h_recess_yface = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_yface"), nx, ny + 1);
 
   const std::vector<double> xs = sample_positions(grid.x, s);
   const std::vector<double> ys = sample_positions(grid.y, s);
@@ -497,10 +519,11 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   std::vector<SliderShape::RowScratch> scratch(n_chunks);
   std::vector<std::vector<double>> row_buf(n_chunks, std::vector<double>(nx * s + nx + 1));
   std::vector<std::vector<int>> own_buf(n_chunks, std::vector<int>(nx * s));
+  std::vector<std::vector<double>> acc_buf(n_chunks, std::vector<double>(2 * nx + 1));
   for (auto& sc : scratch) sc.reserve(nx * s + nx + 1, shape.max_vertices());
   std::vector<double> painted(static_cast<size_t>(ny) * nown, 0.0);
 
-  RasterRows f{&shape, &grid, s, &xs, &ys, &scratch, &row_buf, &own_buf, &painted,
+  RasterRows f{&shape, &grid, s, &xs, &ys, &scratch, &row_buf, &own_buf, &acc_buf, &painted,
                chunk_rows, n_items, c.h_recess_cv, c.h_recess_xface, c.h_recess_yface};
   Kokkos::parallel_for(
       "liftoff::build_clearance::rows",

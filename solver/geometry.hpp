@@ -29,9 +29,9 @@ class SliderShape {
   /// non-colinear plane vertices); throws InputError naming the rail, vertex or wall.
   explicit SliderShape(const Slider& slider);
 
-  /// Per-thread scratch for recess_row. size() grows it (call before any parallel region).
+  /// Per-thread scratch for recess_row. reserve() grows it (call it before a parallel region).
   struct RowScratch {
-    std::vector<double> crossings, in_s, in_v, out_min;
+    std::vector<double> crossings, in_s, in_v;
     std::vector<int> owner;
     void reserve(int n_points, int max_vertices);
   };
@@ -75,6 +75,7 @@ class SliderShape {
   std::vector<PreparedRail> rails_;
   std::vector<WallEdge> wall_edges_;
   int max_vertices_ = 0;
+  bool has_inner_bands_ = false;  ///< some wall starts inside its polygon
 };
 
 /// One recess level of the summary (see recess_levels).

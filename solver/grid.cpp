@@ -1,5 +1,5 @@
 // Structured grids: uniform and graded (CML run.dat sections) node sets and their control
-// volumes. check_grid_memory lives with the case reader (solver/case_io.cpp).
+// volumes. check_grid_memory lives with the case checks (solver/case_validate.cpp).
 #include "solver/grid.hpp"
 
 #include <cmath>

@@ -40,11 +40,30 @@ liftoff_add_test(test_errors SOURCES solver/test_errors.cpp)
 liftoff_add_test(test_contact_table SOURCES kernels/test_contact_table.cpp)
 liftoff_add_test(test_contact_forces SOURCES kernels/test_contact_forces.cpp)
 liftoff_add_test(test_flow_factor SOURCES solver/test_flow_factor.cpp)
+liftoff_add_test(test_reynolds_1d SOURCES solver/test_reynolds_1d.cpp)
 liftoff_add_test(test_grid SOURCES solver/test_grid.cpp)
 liftoff_add_test(test_geometry SOURCES solver/test_geometry.cpp)
+liftoff_add_test(test_png SOURCES render/test_png.cpp)
 # The pico-sample geometry test needs the CML rail.dat reader; it skips until that is built.
 get_target_property(_lo_sources liftoff SOURCES)
 if(_lo_sources MATCHES "cml_reader\\.cpp")
   target_compile_definitions(test_geometry PRIVATE LIFTOFF_HAVE_CML_READER=1)
 endif()
 liftoff_add_cli_test(cli_version ARGS --version PASS_REGEX "liftoff [0-9]+\\.[0-9]+")
+# case input layer (solver/case_*.cpp, solver/cml_reader.cpp, apps/cmd_convert.cpp)
+liftoff_add_test(test_case_toml SOURCES solver/test_case_toml.cpp)
+liftoff_add_test(test_cml_reader SOURCES solver/test_cml_reader.cpp)
+liftoff_add_test(test_case_errors SOURCES solver/test_case_errors.cpp)
+liftoff_add_cli_test(cli_convert_own_cml
+  ARGS convert ${PROJECT_SOURCE_DIR}/examples/own-cml/run.dat ${PROJECT_SOURCE_DIR}/examples/own-cml/rail.dat
+       -o ${CMAKE_CURRENT_BINARY_DIR}/own-cml.toml
+  PASS_REGEX "wrote .*own-cml\\.toml.*4 rails, 3 wall profiles")
+liftoff_add_cli_test(cli_convert_toml_normalises
+  ARGS convert ${PROJECT_SOURCE_DIR}/examples/own-taper-flat.toml -o ${CMAKE_CURRENT_BINARY_DIR}/own-taper-flat.toml
+  PASS_REGEX "grid 129 x 129")
+liftoff_add_cli_test(cli_convert_malformed_fails
+  ARGS convert ${PROJECT_SOURCE_DIR}/tests/data/malformed-cml/run.dat -o ${CMAKE_CURRENT_BINARY_DIR}/malformed.toml
+  WILL_FAIL TRUE)
+liftoff_add_cli_test(cli_convert_malformed_message
+  ARGS convert ${PROJECT_SOURCE_DIR}/tests/data/malformed-cml/run.dat -o ${CMAKE_CURRENT_BINARY_DIR}/malformed.toml
+  PASS_REGEX "input error: .*malformed-cml/rail\\.dat:14: field 'rail 2 vertex 3 y': not a number: 'abc'")
