@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<liftoff::app::Command> commands;
   // (subcommands are registered here)
+  commands.push_back(liftoff::app::add_geometry(app));
+  commands.push_back(liftoff::app::add_convert(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

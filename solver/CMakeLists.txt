@@ -18,4 +18,14 @@ target_sources(liftoff PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/multigrid_transfer.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/grid.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/vtk.cpp
 )
+# Quad precision (libquadmath) for the exact Fukui-Kaneko formula in flow_factor.cpp; long double otherwise.
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_LIBRARIES quadmath)
+check_cxx_source_compiles("extern \"C\" {\n#include <quadmath.h>\n}\nint main() { __float128 x = 2; return logq(x) > 0 ? 0 : 1; }" LIFTOFF_HAVE_QUADMATH)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(LIFTOFF_HAVE_QUADMATH)
+  target_link_libraries(liftoff PRIVATE quadmath)
+  target_compile_definitions(liftoff PRIVATE LIFTOFF_HAVE_QUADMATH=1)
+endif()

@@ -37,6 +37,19 @@ function(liftoff_add_cli_test name)
 endfunction()
 
 liftoff_add_test(test_errors SOURCES solver/test_errors.cpp)
+liftoff_add_test(test_tridiag SOURCES kernels/test_tridiag.cpp)
+liftoff_add_test(test_multigrid SOURCES solver/test_multigrid.cpp TIMEOUT 600)
+# Multigrid determinism: the same solve with 1 and 2 OpenMP threads must give the same bits.
+foreach(_mg_threads 1 2)
+  add_test(NAME test_multigrid_bits_${_mg_threads}
+           COMMAND test_multigrid --gtest_filter=Multigrid.SolutionBitsChecksum)
+  set_tests_properties(test_multigrid_bits_${_mg_threads} PROPERTIES LABELS unit
+    FIXTURES_SETUP multigrid_bits ENVIRONMENT
+    "OMP_PROC_BIND=false;OMP_NUM_THREADS=${_mg_threads};LIFTOFF_MG_CHECKSUM=${CMAKE_CURRENT_BINARY_DIR}/multigrid_bits_${_mg_threads}.txt")
+endforeach()
+add_test(NAME test_multigrid_bits_compare COMMAND ${CMAKE_COMMAND} -E compare_files
+         ${CMAKE_CURRENT_BINARY_DIR}/multigrid_bits_1.txt ${CMAKE_CURRENT_BINARY_DIR}/multigrid_bits_2.txt)
+set_tests_properties(test_multigrid_bits_compare PROPERTIES LABELS unit FIXTURES_REQUIRED multigrid_bits)
 liftoff_add_test(test_contact_table SOURCES kernels/test_contact_table.cpp)
 liftoff_add_test(test_contact_forces SOURCES kernels/test_contact_forces.cpp)
 liftoff_add_test(test_flow_factor SOURCES solver/test_flow_factor.cpp)
@@ -44,6 +57,7 @@ liftoff_add_test(test_reynolds_1d SOURCES solver/test_reynolds_1d.cpp)
 liftoff_add_test(test_grid SOURCES solver/test_grid.cpp)
 liftoff_add_test(test_geometry SOURCES solver/test_geometry.cpp)
 liftoff_add_test(test_png SOURCES render/test_png.cpp)
+liftoff_add_test(test_vtk SOURCES solver/test_vtk.cpp)
 # The pico-sample geometry test needs the CML rail.dat reader; it skips until that is built.
 get_target_property(_lo_sources liftoff SOURCES)
 if(_lo_sources MATCHES "cml_reader\\.cpp")
