@@ -119,6 +119,24 @@ KOKKOS_INLINE_FUNCTION void contact_integrals(const CoefView& coef, const Contac
   ga = coef(b + 4) + tau * (coef(b + 5) + tau * (coef(b + 6) + tau * coef(b + 7)));
 }
 
+/// G_p alone (the pressure field without the area): half the table loads.
+template <class CoefView>
+KOKKOS_INLINE_FUNCTION double contact_pressure_integral(const CoefView& coef,
+                                                        const ContactTableParams& p, double h) {
+  if (!(h < p.h_hi)) return 0.0;
+  if (h < p.h_lo) {
+    double gp, ga;
+    contact_asymptote(p, h, gp, ga);
+    return gp;
+  }
+  const double x = (h - p.h_lo) * p.inv_dh;
+  int k = static_cast<int>(x);
+  if (k >= p.n_intervals) k = p.n_intervals - 1;
+  const double tau = x - k;
+  const int b = kContactCoefPerInterval * k;
+  return coef(b) + tau * (coef(b + 1) + tau * (coef(b + 2) + tau * coef(b + 3)));
+}
+
 /// Scales from the nondimensional integrals to SI: p_c = pressure_scale G_p, A_r/A = area_scale G_a.
 struct ContactScales {
   double inv_sigma = 0.0;          ///< 1/m
@@ -145,10 +163,21 @@ struct ContactPressureFunctor {
     if (write_area) area_fraction(i) = s.area_scale * ga;
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
-    double gp, ga;
-    contact_integrals(coef, p, spacing_m(i, j) * s.inv_sigma, gp, ga);
-    pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
-    if (write_area) area_fraction(i, j) = s.area_scale * ga;
+    if (write_area) {
+      double gp, ga;
+      contact_integrals(coef, p, spacing_m(i, j) * s.inv_sigma, gp, ga);
+      pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
+      area_fraction(i, j) = s.area_scale * ga;
+    } else {
+      pressure_Pa(i, j) =
+          s.pressure_scale_Pa * contact_pressure_integral(coef, p, spacing_m(i, j) * s.inv_sigma);
+    }
+  }
+  /// Tag for one grid line per work item (2-D Views): see ContactReduceFunctor.
+  struct Rows {};
+  KOKKOS_INLINE_FUNCTION void operator()(Rows, const int i) const {
+    const int ny = static_cast<int>(spacing_m.extent(1));
+    for (int j = 0; j < ny; ++j) (*this)(i, j);
   }
 };
 
@@ -165,6 +194,9 @@ struct ContactSums {
 
 /// Force, moments and area of the contact pressure over a field of control volumes.
 /// With WritePressure the per-cell pressure (Pa) is stored as well (snapshots).
+/// One work item per grid line i (RangePolicy over nx): the loop over j runs along contiguous
+/// memory for LayoutRight and across consecutive threads for LayoutLeft, and the row's
+/// x-geometry is loaded once; partial sums stay in registers until the end of the row.
 template <bool WritePressure>
 struct ContactReduceFunctor {
   using value_type = ContactSums;
@@ -176,25 +208,34 @@ struct ContactReduceFunctor {
   ContactScales s;
   double x_g_m = 0.0, y_g_m = 0.0;
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, value_type& sum) const {
-    const double d = spacing_m(i, j);
-    double gp, ga;
-    contact_integrals(coef, p, d * s.inv_sigma, gp, ga);
-    if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
-    if (!kmath::isfinite(d)) {
-      sum.bad_cells += 1;
-      return;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, value_type& sum) const {
+    const int ny = static_cast<int>(spacing_m.extent(1));
+    double f_sum = 0.0, fy_sum = 0.0, fd_sum = 0.0, a_sum = 0.0;
+    long count = 0, bad = 0;
+    for (int j = 0; j < ny; ++j) {
+      const double d = spacing_m(i, j);
+      double gp, ga;
+      contact_integrals(coef, p, d * s.inv_sigma, gp, ga);
+      if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
+      if (gp > 0.0) {
+        const double wy = width_y_m(j);
+        const double fw = gp * wy;  // force per unit x-width / pressure scale
+        f_sum += fw;
+        fy_sum += fw * (y_g_m - centre_y_m(j));
+        fd_sum += fw * d;
+        a_sum += ga * wy;
+        ++count;
+      }
+      if (!kmath::isfinite(d)) ++bad;
     }
-    if (gp > 0.0) {
-      const double dA = width_x_m(i) * width_y_m(j);
-      const double f = s.pressure_scale_Pa * gp * dA;
-      sum.force_N += f;
-      sum.pitch_moment_Nm += f * (x_g_m - centre_x_m(i));
-      sum.roll_moment_Nm += f * (y_g_m - centre_y_m(j));
-      sum.force_spacing_Nm += f * d;
-      sum.real_area_m2 += s.area_scale * ga * dA;
-      sum.cells_in_contact += 1;
-    }
+    const double sx = s.pressure_scale_Pa * width_x_m(i);
+    sum.force_N += sx * f_sum;
+    sum.pitch_moment_Nm += sx * f_sum * (x_g_m - centre_x_m(i));
+    sum.roll_moment_Nm += sx * fy_sum;
+    sum.force_spacing_Nm += sx * fd_sum;
+    sum.real_area_m2 += s.area_scale * width_x_m(i) * a_sum;
+    sum.cells_in_contact += count;
+    sum.bad_cells += bad;
   }
   KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v = value_type(); }
   KOKKOS_INLINE_FUNCTION void join(value_type& a, const value_type& b) const { add(a, b); }

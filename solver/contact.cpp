@@ -305,7 +305,7 @@ ContactForces AsperityContact::evaluate(ConstView2D spacing_m, ConstView1D cx_m,
     return out;
   }
   ContactSums sums;
-  MDPolicy2D policy({0, 0}, {nx, ny});
+  RangePolicy policy(0, nx);  // one grid line per work item (kernels/contact.hpp)
   auto run = [&](auto functor) {
     functor.spacing_m = spacing_m;
     functor.centre_x_m = cx_m;
@@ -367,7 +367,9 @@ void AsperityContact::pressure_field(ConstView2D spacing_m, View2D pressure_Pa,
   }
   ContactPressureFunctor<ConstView2D, View2D> f{spacing_m, pressure_Pa, area_fraction, coef_,
                                                 p_,        s_,          area};
-  Kokkos::parallel_for("liftoff::Contact::pressure_field", MDPolicy2D({0, 0}, {nx, ny}), f);
+  using Rows = typename decltype(f)::Rows;
+  Kokkos::parallel_for("liftoff::Contact::pressure_field",
+                       Kokkos::RangePolicy<ExecSpace, Rows>(0, nx), f);
 }
 
 void AsperityContact::pressure_field(ConstView1D spacing_m, View1D pressure_Pa,
