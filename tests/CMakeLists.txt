@@ -64,6 +64,24 @@ if(_lo_sources MATCHES "cml_reader\\.cpp")
   target_compile_definitions(test_geometry PRIVATE LIFTOFF_HAVE_CML_READER=1)
 endif()
 liftoff_add_cli_test(cli_version ARGS --version PASS_REGEX "liftoff [0-9]+\\.[0-9]+")
+# liftoff geometry: the example's ABS level is exactly 0.4248 mm^2 (two 1 x 0.2 mm rails and a
+# 0.0248 mm^2 pad); classifying 2-3 um sample boxes along 3.4 mm of edges errs by < 0.011 mm^2.
+# A resized grid is uniform; a missing case is an input error.
+liftoff_add_cli_test(cli_geometry_own
+  ARGS geometry ${PROJECT_SOURCE_DIR}/examples/own-taper-flat.toml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_geometry_own
+  PASS_REGEX "  0\\.0 +0\\.4[1-3][0-9]* +[0-9.]+% +3[^0-9].*wrote .*geometry\\.png.*wrote .*geometry\\.vtr")
+liftoff_add_cli_test(cli_geometry_resized
+  ARGS geometry ${PROJECT_SOURCE_DIR}/examples/own-taper-flat.toml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_geometry_resized
+       --nx 65 --ny 49 --subsamples 2
+  PASS_REGEX "grid +: 65 x 49 nodes; x uniform.*2x2 samples")
+liftoff_add_cli_test(cli_geometry_missing_case
+  ARGS geometry ${CMAKE_CURRENT_BINARY_DIR}/no-such-case.toml PASS_REGEX "input error: .*no-such-case\\.toml")
+if(EXISTS "${LIFTOFF_SHARED_DIR}/reference/cml-samples/pico/run.dat")
+  # Base recess 1.6 um over about half the pico slider (exact: see test_geometry's union area).
+  liftoff_add_cli_test(cli_geometry_pico
+    ARGS geometry ${LIFTOFF_SHARED_DIR}/reference/cml-samples/pico/run.dat -o ${CMAKE_CURRENT_BINARY_DIR}/cli_geometry_pico
+    PASS_REGEX "rails +: 8 \\(8 step, 0 plane\\), 4 wall.*1600\\.0 +0\\.30[0-9]+ +5[01]\\.[0-9]% +0 \\+ base")
+endif()
 # case input layer (solver/case_*.cpp, solver/cml_reader.cpp, apps/cmd_convert.cpp)
 liftoff_add_test(test_case_toml SOURCES solver/test_case_toml.cpp)
 liftoff_add_test(test_cml_reader SOURCES solver/test_cml_reader.cpp)
