@@ -7,7 +7,7 @@ out="${1:-$root/liftoff-out}"
 bash "$root/scripts/setup.sh"
 bash "$root/scripts/build.sh" >/dev/null
 lo="${LIFTOFF_BUILD_DIR:-$root/build}/apps/liftoff"
-case_file="$root/examples/default.toml"
+case_file="$root/examples/nutcracker.toml"   # the bundled default slider
 echo "[run] $lo geometry $case_file -o $out"
 "$lo" geometry "$case_file" -o "$out"
 echo "[run] results in $out"
