@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -92,14 +93,18 @@ int main(int argc, char** argv) {
 
     // Scanline rasterisation: one warm-up, best of three.
     liftoff::Clearance c = liftoff::build_clearance(slider, g, s);
-    double t_scan = 1e300;
+    // CPU time too: on a shared machine the wall time includes waiting for a core.
+    double t_scan = 1e300, cpu_scan = 1e300;
     for (int rep = 0; rep < 3; ++rep) {
       Kokkos::fence();
       const auto t0 = Clock::now();
+      const std::clock_t c0 = std::clock();
       c = liftoff::build_clearance(slider, g, s);
       Kokkos::fence();
       t_scan = std::min(t_scan, seconds_since(t0));
+      cpu_scan = std::min(cpu_scan, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     }
+    const int threads = liftoff::HostExecSpace().concurrency();
 
     // Baselines on a subset of rows, extrapolated to every sample.
     const liftoff::SliderShape shape(slider);
@@ -107,10 +112,10 @@ int main(int argc, char** argv) {
     long pts_prepared = 0, pts_raw = 0;
     double sum_prepared = 0.0, sum_raw = 0.0;
     if (!baseline) {
-      std::printf("perf_geometry: pico %d x %d, %d x %d subsamples, %s: build_clearance %.4f s, "
-                  "%.3e cells/s\n",
-                  n, n, s, s, liftoff::execution_space_description().c_str(), t_scan,
-                  cells / t_scan);
+      std::printf("perf_geometry: pico %d x %d, %d x %d subsamples, %s: build_clearance %.4f s "
+                  "wall, %.4f s CPU (%.4f s per thread), %.3e cells/s\n",
+                  n, n, s, s, liftoff::execution_space_description().c_str(), t_scan, cpu_scan,
+                  cpu_scan / threads, cells / t_scan);
     } else {
     const double t_prepared = brute_force_rows(
         g, s, stride_prepared, [&](double x, double y) { return shape.recess(x, y); },
@@ -131,7 +136,10 @@ int main(int argc, char** argv) {
       std::printf("  %-44s %10.4f %12.3e %12.3e %8.1fx %s\n", name, t, cells / t, samples / t,
                   t / t_scan, note);
     };
-    row("build_clearance (scanline rows)", t_scan, "");
+    char note0[96];
+    std::snprintf(note0, sizeof note0, "(CPU %.4f s = %.4f s per thread)", cpu_scan,
+                  cpu_scan / threads);
+    row("build_clearance (scanline rows)", t_scan, note0);
     char note1[96], note2[96];
     std::snprintf(note1, sizeof note1, "(est. from %ld points)", pts_prepared);
     std::snprintf(note2, sizeof note2, "(est. from %ld points)", pts_raw);

@@ -211,10 +211,18 @@ inline double SliderShape::wall_value(int wall, double d) const {
 
 namespace {
 
-inline void paint(const double* xs, int n, double a, double b, int k, int* owner) {
+// Paints the samples with a <= x <= b: owner k and its level (a step depth, or a plane).
+inline void paint(const double* xs, int n, double a, double b, int k,
+                  const SliderShape::PreparedRail& r, double y, int* owner, double* out) {
   const int lo = static_cast<int>(std::lower_bound(xs, xs + n, a) - xs);
   const int hi = static_cast<int>(std::upper_bound(xs, xs + n, b) - xs);
   for (int i = lo; i < hi; ++i) owner[i] = k;
+  if (r.plane) {
+    const double py = r.pb * y + r.pc;
+    for (int i = lo; i < hi; ++i) out[i] = r.pa * xs[i] + py;
+  } else {
+    for (int i = lo; i < hi; ++i) out[i] = r.depth;
+  }
 }
 
 }  // namespace
@@ -224,7 +232,8 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
   scr.reserve(n, max_vertices_);
   int* owner = owner_out ? owner_out : scr.owner.data();
   std::fill(owner, owner + n, -1);
-  // 1. Ownership: rails painted in order along the scanline (boundary included).
+  std::fill(out, out + n, slider_.base_recess_m);
+  // 1. Ownership and levels: rails painted in order along the scanline (boundary included).
   double* cr = scr.crossings.data();
   for (size_t k = 0; k < rails_.size(); ++k) {
     const PreparedRail& r = rails_[k];
@@ -235,26 +244,15 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
       if ((e.ay <= y) != (e.by <= y)) cr[nc++] = e.ax + (y - e.ay) * (e.bx - e.ax) / (e.by - e.ay);
       if (e.ay == y) {
         if (e.by == y)
-          paint(xs, n, std::min(e.ax, e.bx), std::max(e.ax, e.bx), ki, owner);
+          paint(xs, n, std::min(e.ax, e.bx), std::max(e.ax, e.bx), ki, r, y, owner, out);
         else
-          paint(xs, n, e.ax, e.ax, ki, owner);
+          paint(xs, n, e.ax, e.ax, ki, r, y, owner, out);
       }
     }
     std::sort(cr, cr + nc);
-    for (int c = 0; c + 1 < nc; c += 2) paint(xs, n, cr[c], cr[c + 1], ki, owner);
+    for (int c = 0; c + 1 < nc; c += 2) paint(xs, n, cr[c], cr[c + 1], ki, r, y, owner, out);
   }
-  // 2. Levels of the owners.
-  const double base = slider_.base_recess_m;
-  for (int i = 0; i < n; ++i) {
-    const int o = owner[i];
-    if (o < 0)
-      out[i] = base;
-    else if (rails_[o].plane)
-      out[i] = rails_[o].pa * xs[i] + rails_[o].pb * y + rails_[o].pc;
-    else
-      out[i] = rails_[o].depth;
-  }
-  // 3. Wall profiles, restricted to the bounding boxes of the edge bands. First the bands inside
+  // 2. Wall profiles, restricted to the bounding boxes of the edge bands. First the bands inside
   // the owning rail (walls whose first distance is negative) replace the rail's level, nearest
   // edge first; then the bands outside their rail keep the shallower of profile and underlying.
   if (has_inner_bands_) {
@@ -319,7 +317,7 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
       if (v < out[i]) out[i] = v;
     }
   }
-  // 4. Taper (only deepens), then crown, camber and twist (move the surface toward the disk).
+  // 3. Taper (only deepens), then crown, camber and twist (move the surface toward the disk).
   const Slider& sl = slider_;
   const double xt = sl.taper_length_m, ht = sl.taper_angle_rad;
   const double eta = y / sl.width_m;
@@ -327,12 +325,11 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
   const double twist_y = 4.0 * sl.twist_m * (eta - 0.5);
   const double c4 = 4.0 * sl.crown_m;
   const double inv_l = 1.0 / sl.length_m;
+  const int n_taper = static_cast<int>(std::lower_bound(xs, xs + n, xt) - xs);  // x < xt
+  for (int i = 0; i < n_taper; ++i) out[i] = std::max(out[i], ht * xt * (1.0 - xs[i] / xt));
   for (int i = 0; i < n; ++i) {
-    const double x = xs[i];
-    double v = out[i];
-    if (x < xt) v = std::max(v, ht * xt * (1.0 - x / xt));
-    const double xi = x * inv_l;
-    out[i] = v - (c4 * xi * (1.0 - xi) + camber + twist_y * (xi - 0.5));
+    const double xi = xs[i] * inv_l;
+    out[i] = out[i] - (c4 * xi * (1.0 - xi) + camber + twist_y * (xi - 0.5));
   }
 }
 

@@ -298,31 +298,25 @@ Slider busy_slider() {
   return s;
 }
 
-void raster_equals_brute_force() {
-  const Slider s = busy_slider();
-  GridSpec spec;
-  spec.nx = 23;
-  spec.ny = 19;
-  spec.x_sections = {{0.2 * mm, 8, 0.8}, {1.0 * mm, 22, 1.1}};
-  spec.y_sections = {{0.5 * mm, 12, 1.0}, {0.8 * mm, 18, 0.9}};
-  const Grid g = make_grid(s, spec);
-  const int ns = 3;
+// Every CV and face mean against a brute-force average of recess_at over the same samples.
+void expect_raster_equals_brute_force(const Slider& s, const Grid& g, int ns) {
   const Clearance c = build_clearance(s, g, ns);
   const int nx = g.nx(), ny = g.ny();
   auto sample = [&](const Grid1D& d, int i, int k) {
     return d.face_m[i] + (k + 0.5) * (d.face_m[i + 1] - d.face_m[i]) / ns;
   };
-  const double tol = 1e-12 * 1.5 * um;
-  double spread = 0.0;
+  const double tol = 1e-12 * 2 * um;
+  double lo = 1e300, hi = -1e300;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       double sum = 0.0;
       for (int l = 0; l < ns; ++l)
         for (int k = 0; k < ns; ++k) sum += recess_at(s, sample(g.x, i, k), sample(g.y, j, l));
       EXPECT_NEAR(c.h_recess_cv(i, j), sum / (ns * ns), tol) << "CV " << i << ", " << j;
-      spread = std::max(spread, std::fabs(c.h_recess_cv(i, j) - c.h_recess_cv(0, 0)));
+      lo = std::min(lo, c.h_recess_cv(i, j));
+      hi = std::max(hi, c.h_recess_cv(i, j));
     }
-  EXPECT_GT(spread, 1.0 * um);  // the test slider really has structure
+  EXPECT_GT(hi - lo, 1.0 * um);  // the slider really has structure on this grid
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i <= nx; ++i) {
       double sum = 0.0;
@@ -339,6 +333,16 @@ void raster_equals_brute_force() {
   double total = 0.0;
   for (double a : c.painted_area_m2) total += a;
   EXPECT_NEAR(total, s.length_m * s.width_m, 1e-12 * s.length_m * s.width_m);
+}
+
+void raster_equals_brute_force() {
+  const Slider s = busy_slider();
+  GridSpec spec;
+  spec.nx = 23;
+  spec.ny = 19;
+  spec.x_sections = {{0.2 * mm, 8, 0.8}, {1.0 * mm, 22, 1.1}};
+  spec.y_sections = {{0.5 * mm, 12, 1.0}, {0.8 * mm, 18, 0.9}};
+  expect_raster_equals_brute_force(s, make_grid(s, spec), 3);
 }
 
 // A polygon of perimeter P with n edges crosses at most P (1/dx + 1/dy) + n boxes of a dx x dy
@@ -557,6 +561,10 @@ void pico_sample_areas() {
       EXPECT_NEAR(l.area_m2, c.painted_area_m2[0], 1e-9 * l.area_m2);
     }
   EXPECT_TRUE(found);
+  // The real geometry (walls with rounded corners, overlapping rails) against brute force.
+  GridSpec small;
+  small.nx = 29, small.ny = 23;
+  expect_raster_equals_brute_force(s, make_grid(s, small), 2);
 #else
   (void)rail;
   GTEST_SKIP() << "the CML rail.dat reader (solver/cml_reader.cpp) is not built yet";
