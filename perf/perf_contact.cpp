@@ -152,7 +152,7 @@ Result run(const AsperityContact& model, int n, const Contact& c, bool all_in_co
     return best;
   };
   const double cells = double(n) * n;
-  const int reps = static_cast<int>(std::max(5.0, 2e8 / cells / 10));
+  const int reps = static_cast<int>(std::max(30.0, 2e8 / cells / 5));
   ContactForces f{};
   r.table_s = time_it(reps, [&] {
     f = model.evaluate(spacing, cx, cy, wx, wy, 0.5 * L, 0.5 * W, 0.2e-3, 0.1, 0.2);
@@ -165,7 +165,7 @@ Result run(const AsperityContact& model, int n, const Contact& c, bool all_in_co
   });
   // quadrature: the fewest panels (powers of 2) that match the table's accuracy
   QuadratureReduce q{spacing, wx, wy, model.table_params(), model.scales(), 4};
-  for (q.n_panels = 4; q.n_panels <= 256; q.n_panels *= 2) {
+  for (q.n_panels = 1; q.n_panels <= 256; q.n_panels *= 2) {
     double e = 0;
     Kokkos::parallel_reduce("perf_contact::quadrature_error", RangePolicy(0, 901),
                             QuadratureError{model.table(), model.table_params(), q.n_panels},
@@ -175,7 +175,7 @@ Result run(const AsperityContact& model, int n, const Contact& c, bool all_in_co
   }
   r.panels = q.n_panels;
   double fq = 0;
-  r.quad_s = time_it(n > 500 ? 1 : 3, [&] {
+  r.quad_s = time_it(n > 500 ? 2 : 3, [&] {
     Kokkos::parallel_reduce("perf_contact::quadrature", MDPolicy2D({0, 0}, {n, n}), q, fq);
   });
   r.cells_in_contact = f.cells_in_contact;
@@ -195,7 +195,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--full") == 0) full = true;
   Kokkos::initialize(argc, argv);
-  {
+  // Two CEB parameter sets: Y = 15 GPa (omega_c/sigma ~ 0.8: the elastic integral spans a
+  // short range, the cheapest case for per-cell quadrature) and Y = 1e12 Pa as in the public
+  // CML samples (omega_c/sigma ~ 4e3: GW-like, the quadrature must resolve the whole tail).
+  for (double yield : {1.5e10, 1e12}) {
     Contact c;
     c.model = ContactModel::ChangEtsionBogy;
     c.sigma_m = 3e-9;
@@ -203,14 +206,14 @@ int main(int argc, char** argv) {
     c.asperity_radius_m = 20e-9;
     c.elastic_modulus_Pa = 1.1e11;
     c.poisson_ratio = 0.3;
-    c.yield_strength_Pa = 1.5e10;
+    c.yield_strength_Pa = yield;
     c.friction_coefficient = 0.2;
     Kokkos::Timer build;
     const AsperityContact model(c);
     const double build_s = build.seconds();
-    std::printf("perf_contact: %s, CEB omega_c/sigma = %.4g, table %d intervals, spacing %.4g sigma, "
+    std::printf("perf_contact: %s, CEB Y = %.3g Pa, omega_c/sigma = %.4g, table %d intervals, spacing %.4g sigma, "
                 "error %.2e (target %.0e), built in %.3f s\n",
-                execution_space_description().c_str(), model.omega_c_over_sigma(),
+                execution_space_description().c_str(), yield, model.omega_c_over_sigma(),
                 model.table_params().n_intervals, model.table_spacing(), model.table_error(),
                 model.accuracy_target(), build_s);
     std::vector<int> sizes{257};
