@@ -1,0 +1,445 @@
+#pragma once
+// Kernels of the multigrid solver (solver/multigrid*.cpp). Systems are five-point on the finest
+// level (solver/stencil.hpp) and nine-point on the Galerkin coarse levels, all in Patankar's
+// convention
+//   aP x_P = sum_nb a_nb x_nb + b,   nb in {E, W, N, S} (+ {NE, NW, SE, SW} when Nine).
+// - ZebraLineSweep: one colour of zebra line relaxation (x-lines: fixed j, i varies; y-lines:
+//   fixed i, j varies); couplings to the neighbouring lines (of the other colour) go to the
+//   right-hand side, so lines of one colour are independent and the result does not depend on
+//   how lines are spread over threads.
+// - ResidualRows: r = b - A x with per-row partial sums of r^2 (a deterministic 2-norm).
+// - Transfers for standard coarsening (coarse nodes = fine nodes 0, 2, 4, ... and the last one,
+//   so any size works; a direction with few lines is not coarsened): operator-dependent
+//   prolongation (Dendy's black-box multigrid, Alcouffe et al. 1981: weights from the fine
+//   stencil collapsed across the interpolation line, so coefficient jumps and anisotropy are
+//   followed), restriction = its transpose, coarse operator = R A P (nine-point).
+//   Decoupled (Dirichlet) nodes neither give nor receive interpolated corrections.
+// All functors hold copies of the Views they need; none captures a host object.
+#include "kernels/tridiag.hpp"
+#include "kernels/types.hpp"
+
+namespace liftoff {
+
+/// The coefficient fields of one level (corners empty on the five-point finest level).
+struct StencilFields {
+  View2D aP, aE, aW, aN, aS, aNE, aNW, aSE, aSW, b;
+};
+
+/// Neighbour coefficient a_nb of node (i, j) for the offset (di, dj) in {-1, 0, 1}^2 \ {0}.
+template <bool Nine>
+KOKKOS_INLINE_FUNCTION double neighbour_coef(const StencilFields& A, int i, int j, int di,
+                                             int dj) {
+  if (dj == 0) return di > 0 ? A.aE(i, j) : A.aW(i, j);
+  if (di == 0) return dj > 0 ? A.aN(i, j) : A.aS(i, j);
+  if constexpr (Nine) {
+    if (dj > 0) return di > 0 ? A.aNE(i, j) : A.aNW(i, j);
+    return di > 0 ? A.aSE(i, j) : A.aSW(i, j);
+  } else {
+    return 0.0;
+  }
+}
+
+/// The tridiagonal system of one grid line; the neighbouring lines' values (minus side and
+/// plus side, each with its along-line lower/upper diagonal couplings) go to the right-hand side.
+template <bool Nine>
+struct StencilLineSystem {
+  const double *ap, *alo, *ahi, *rhs, *x;
+  const double *am, *am_lo, *am_hi;  // minus-side line: straight, diagonal lower, diagonal upper
+  const double *ap_, *ap_lo, *ap_hi; // plus-side line
+  long s;    // stride along the line
+  long off;  // stride to the neighbouring lines
+  int n;
+  bool has_minus, has_plus;
+  KOKKOS_INLINE_FUNCTION double a(int k) const { return -alo[k * s]; }
+  KOKKOS_INLINE_FUNCTION double b(int k) const { return ap[k * s]; }
+  KOKKOS_INLINE_FUNCTION double c(int k) const { return -ahi[k * s]; }
+  KOKKOS_INLINE_FUNCTION double d(int k) const {
+    const long p = k * s;
+    double v = rhs[p];
+    if (has_minus) {
+      const long q = p - off;
+      v += am[p] * x[q];
+      if constexpr (Nine) {
+        if (k > 0) v += am_lo[p] * x[q - s];
+        if (k + 1 < n) v += am_hi[p] * x[q + s];
+      }
+    }
+    if (has_plus) {
+      const long q = p + off;
+      v += ap_[p] * x[q];
+      if constexpr (Nine) {
+        if (k > 0) v += ap_lo[p] * x[q - s];
+        if (k + 1 < n) v += ap_hi[p] * x[q + s];
+      }
+    }
+    return v;
+  }
+};
+
+/// One colour of zebra line relaxation. direction 0: x-lines (line index j, length nx),
+/// direction 1: y-lines (line index i, length ny). colour 0: even lines, 1: odd lines.
+/// Launched over the lines of that colour; reduces (max) the 1-based index of a line whose
+/// tridiagonal solve met a zero pivot (the reduction starts below 1: none).
+template <bool Nine>
+struct ZebraLineSweep {
+  StencilFields A;
+  View2D x, work;
+  int nx = 0, ny = 0, direction = 0, colour = 0;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int k, int& bad_line) const {
+    const long s0 = static_cast<long>(x.stride(0)), s1 = static_cast<long>(x.stride(1));
+    const int line = 2 * k + colour;
+    StencilLineSystem<Nine> sys;
+    long base;
+    auto ptr = [&](const View2D& v) -> const double* {
+      return v.data() != nullptr ? v.data() + base : nullptr;
+    };
+    if (direction == 0) {  // x-line at j: along W/E; minus line S (SW, SE), plus line N (NW, NE)
+      base = line * s1;
+      sys.n = nx;
+      sys.s = s0;
+      sys.off = s1;
+      sys.has_minus = line > 0;
+      sys.has_plus = line + 1 < ny;
+      sys.alo = ptr(A.aW);
+      sys.ahi = ptr(A.aE);
+      sys.am = ptr(A.aS);
+      sys.ap_ = ptr(A.aN);
+      sys.am_lo = ptr(A.aSW);
+      sys.am_hi = ptr(A.aSE);
+      sys.ap_lo = ptr(A.aNW);
+      sys.ap_hi = ptr(A.aNE);
+    } else {  // y-line at i: along S/N; minus line W (SW, NW), plus line E (SE, NE)
+      base = line * s0;
+      sys.n = ny;
+      sys.s = s1;
+      sys.off = s0;
+      sys.has_minus = line > 0;
+      sys.has_plus = line + 1 < nx;
+      sys.alo = ptr(A.aS);
+      sys.ahi = ptr(A.aN);
+      sys.am = ptr(A.aW);
+      sys.ap_ = ptr(A.aE);
+      sys.am_lo = ptr(A.aSW);
+      sys.am_hi = ptr(A.aNW);
+      sys.ap_lo = ptr(A.aSE);
+      sys.ap_hi = ptr(A.aNE);
+    }
+    sys.ap = A.aP.data() + base;
+    sys.rhs = A.b.data() + base;
+    sys.x = x.data() + base;
+    const StridedLine xl{x.data() + base, sys.s};
+    const StridedLine wl{work.data() + base, sys.s};
+    const int info = serial_tridiag_solve(sys.n, sys, wl, xl);
+    if (info != 0 && line + 1 > bad_line) bad_line = line + 1;
+  }
+};
+
+/// Number of lines of one colour among nlines.
+inline int zebra_lines_of_colour(int nlines, int colour) { return (nlines - colour + 1) / 2; }
+
+/// q = A e (the operator without its right-hand side) at node (i, j).
+template <bool Nine>
+KOKKOS_INLINE_FUNCTION double apply_operator(const StencilFields& A, const View2D& e, int nx,
+                                             int ny, int i, int j) {
+  double q = A.aP(i, j) * e(i, j);
+  if (i > 0) q -= A.aW(i, j) * e(i - 1, j);
+  if (i + 1 < nx) q -= A.aE(i, j) * e(i + 1, j);
+  if (j > 0) q -= A.aS(i, j) * e(i, j - 1);
+  if (j + 1 < ny) q -= A.aN(i, j) * e(i, j + 1);
+  if constexpr (Nine) {
+    if (i > 0 && j > 0) q -= A.aSW(i, j) * e(i - 1, j - 1);
+    if (i + 1 < nx && j > 0) q -= A.aSE(i, j) * e(i + 1, j - 1);
+    if (i > 0 && j + 1 < ny) q -= A.aNW(i, j) * e(i - 1, j + 1);
+    if (i + 1 < nx && j + 1 < ny) q -= A.aNE(i, j) * e(i + 1, j + 1);
+  }
+  return q;
+}
+
+/// r = b - A x row by row (row = fixed i), with partial(i) = sum_j r(i,j)^2.
+template <bool Nine>
+struct ResidualRows {
+  StencilFields A;
+  View2D x, r;
+  View1D partial;
+  int nx = 0, ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double sum = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      const double v = A.b(i, j) - apply_operator<Nine>(A, x, nx, ny, i, j);
+      r(i, j) = v;
+      sum += v * v;
+    }
+    partial(i) = sum;
+  }
+};
+
+/// mask = 1 where the equation couples to a neighbour, 0 for decoupled (Dirichlet) nodes.
+template <bool Nine>
+struct CouplingMask {
+  StencilFields A;
+  View2D mask;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    bool coupled = false;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if ((di != 0 || dj != 0) && neighbour_coef<Nine>(A, i, j, di, dj) != 0.0) coupled = true;
+    mask(i, j) = coupled ? 1.0 : 0.0;
+  }
+};
+
+/// Coarse neighbours of fine index i in one direction of n fine points, coarsened (c = 2, nc =
+/// n / 2 + 1 coarse points: fine 0, 2, 4, ... and n - 1) or kept (c = 1). lo == hi for a fine
+/// point that is itself a coarse point.
+KOKKOS_INLINE_FUNCTION void coarse_neighbours(int i, int n, int c, int& lo, int& hi) {
+  if (c == 1) {
+    lo = hi = i;
+  } else if (i == n - 1) {
+    lo = hi = n / 2;
+  } else if (i % 2 == 0) {
+    lo = hi = i / 2;
+  } else {
+    lo = i / 2;
+    hi = lo + 1;
+  }
+}
+
+/// Fine index of coarse point I.
+KOKKOS_INLINE_FUNCTION int fine_of_coarse(int I, int n, int c) {
+  if (c == 1) return I;
+  const int f = 2 * I;
+  return f > n - 1 ? n - 1 : f;
+}
+
+/// Prolongation weights of one level: node (i, j) receives
+///   w00 x_c(il, jl) + w10 x_c(ih, jl) + w01 x_c(il, jh) + w11 x_c(ih, jh)
+/// with (il, ih), (jl, jh) from coarse_neighbours (slots with lo == hi are unused and zero).
+struct ProlongationWeights {
+  View2D w00, w10, w01, w11;
+};
+
+/// Weight of fine node (i, j) towards coarse node (I, J) (0 when not a neighbour).
+KOKKOS_INLINE_FUNCTION double prolongation_weight(const ProlongationWeights& P, int nx, int ny,
+                                                  int cx, int cy, int i, int j, int I, int J) {
+  int il, ih, jl, jh;
+  coarse_neighbours(i, nx, cx, il, ih);
+  coarse_neighbours(j, ny, cy, jl, jh);
+  double w = 0.0;
+  if (I == il && J == jl) w += P.w00(i, j);
+  if (ih != il && I == ih && J == jl) w += P.w10(i, j);
+  if (jh != jl && I == il && J == jh) w += P.w01(i, j);
+  if (ih != il && jh != jl && I == ih && J == jh) w += P.w11(i, j);
+  return w;
+}
+
+/// Weights of coarse points (identity) and of points between two coarse points on a grid line
+/// (the stencil collapsed across the line, as in Dendy's black-box multigrid: aW' = aW + aNW +
+/// aSW, aE' likewise, weights aW' / d and aE' / d with d = aP - aN - aS, the collapsed diagonal).
+/// The true diagonal matters: it keeps couplings to eliminated Dirichlet nodes, and in rows
+/// without diagonal dominance (a Couette flux F = Lambda H that changes across a step) the
+/// weights reproduce the operator's smooth near-null vector (F x = const), not constants.
+/// Centre points: CentreWeights.
+template <bool Nine>
+struct EdgeWeights {
+  StencilFields A;
+  View2D mask;
+  ProlongationWeights P;
+  int nx = 0, ny = 0, cx = 2, cy = 2;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    int il, ih, jl, jh;
+    coarse_neighbours(i, nx, cx, il, ih);
+    coarse_neighbours(j, ny, cy, jl, jh);
+    double w00 = 0.0, w10 = 0.0, w01 = 0.0;
+    const double m = mask(i, j);
+    if (il == ih && jl == jh) {
+      w00 = m;  // a Dirichlet coarse point passes no correction on
+    } else if (jl == jh) {  // between coarse points along x
+      double lo = A.aW(i, j), hi = A.aE(i, j);
+      if constexpr (Nine) {
+        lo += A.aNW(i, j) + A.aSW(i, j);
+        hi += A.aNE(i, j) + A.aSE(i, j);
+      }
+      double sum = A.aP(i, j) - A.aN(i, j) - A.aS(i, j);
+      if (!(sum > 0.0)) sum = lo + hi;
+      if (sum != 0.0 && m != 0.0) {
+        w00 = lo / sum * mask(i - 1, j);
+        w10 = hi / sum * mask(i + 1, j);
+      }
+    } else if (il == ih) {  // between coarse points along y
+      double lo = A.aS(i, j), hi = A.aN(i, j);
+      if constexpr (Nine) {
+        lo += A.aSW(i, j) + A.aSE(i, j);
+        hi += A.aNW(i, j) + A.aNE(i, j);
+      }
+      double sum = A.aP(i, j) - A.aW(i, j) - A.aE(i, j);
+      if (!(sum > 0.0)) sum = lo + hi;
+      if (sum != 0.0 && m != 0.0) {
+        w00 = lo / sum * mask(i, j - 1);
+        w01 = hi / sum * mask(i, j + 1);
+      }
+    }
+    P.w00(i, j) = w00;
+    P.w10(i, j) = w10;
+    P.w01(i, j) = w01;
+    P.w11(i, j) = 0.0;
+  }
+};
+
+/// Weights of centre points (between coarse points in both directions): the node's equation
+/// with its eight neighbours' interpolated values, e = sum a_nb e_nb / aP.
+template <bool Nine>
+struct CentreWeights {
+  StencilFields A;
+  View2D mask;
+  ProlongationWeights P;
+  int nx = 0, ny = 0, cx = 2, cy = 2;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    int il, ih, jl, jh;
+    coarse_neighbours(i, nx, cx, il, ih);
+    coarse_neighbours(j, ny, cy, jl, jh);
+    if (il == ih || jl == jh) return;
+    double w[4] = {0.0, 0.0, 0.0, 0.0}, sum = 0.0;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const double a = neighbour_coef<Nine>(A, i, j, di, dj);
+        if (a == 0.0) continue;
+        sum += a;
+        w[0] += a * prolongation_weight(P, nx, ny, cx, cy, i + di, j + dj, il, jl);
+        w[1] += a * prolongation_weight(P, nx, ny, cx, cy, i + di, j + dj, ih, jl);
+        w[2] += a * prolongation_weight(P, nx, ny, cx, cy, i + di, j + dj, il, jh);
+        w[3] += a * prolongation_weight(P, nx, ny, cx, cy, i + di, j + dj, ih, jh);
+      }
+    const double diag = A.aP(i, j) > 0.0 ? A.aP(i, j) : sum;
+    const double scale = (diag != 0.0 && mask(i, j) != 0.0) ? 1.0 / diag : 0.0;
+    P.w00(i, j) = w[0] * scale;
+    P.w10(i, j) = w[1] * scale;
+    P.w01(i, j) = w[2] * scale;
+    P.w11(i, j) = w[3] * scale;
+  }
+};
+
+/// Coarse operator R A P (R = P^T), nine-point, in Patankar's convention, per coarse node.
+template <bool Nine>
+struct GalerkinOperator {
+  StencilFields A;  // fine
+  ProlongationWeights P;
+  StencilFields C;  // coarse (b untouched)
+  int nx = 0, ny = 0, cx = 2, cy = 2, ncx = 0, ncy = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
+    double acc[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};  // [dI+1][dJ+1]
+    const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
+    for (int pi = fi - 1; pi <= fi + 1; ++pi) {
+      if (pi < 0 || pi >= nx) continue;
+      for (int pj = fj - 1; pj <= fj + 1; ++pj) {
+        if (pj < 0 || pj >= ny) continue;
+        const double wp = prolongation_weight(P, nx, ny, cx, cy, pi, pj, I, J);
+        if (wp == 0.0) continue;
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int qj = pj + dj;
+          if (qj < 0 || qj >= ny) continue;
+          for (int di = -1; di <= 1; ++di) {
+            const int qi = pi + di;
+            if (qi < 0 || qi >= nx) continue;
+            const double apq = (di == 0 && dj == 0) ? A.aP(pi, pj)
+                                                    : -neighbour_coef<Nine>(A, pi, pj, di, dj);
+            if (apq == 0.0) continue;
+            int il, ih, jl, jh;
+            coarse_neighbours(qi, nx, cx, il, ih);
+            coarse_neighbours(qj, ny, cy, jl, jh);
+            const int Is[2] = {il, ih}, Js[2] = {jl, jh};
+            const double ws[2][2] = {{P.w00(qi, qj), P.w01(qi, qj)}, {P.w10(qi, qj), P.w11(qi, qj)}};
+            for (int a = 0; a < (ih != il ? 2 : 1); ++a)
+              for (int b = 0; b < (jh != jl ? 2 : 1); ++b) {
+                const double wq = ws[a][b];
+                if (wq == 0.0) continue;
+                const int dI = Is[a] - I, dJ = Js[b] - J;
+                if (dI < -1 || dI > 1 || dJ < -1 || dJ > 1) continue;  // cannot happen
+                acc[dI + 1][dJ + 1] += wp * apq * wq;
+              }
+          }
+        }
+      }
+    }
+    double p = acc[1][1];
+    const bool empty_row = p == 0.0;
+    if (empty_row) p = 1.0;  // no fine equation maps here: keep the correction at zero
+    C.aP(I, J) = p;
+    C.aE(I, J) = I + 1 < ncx ? -acc[2][1] : 0.0;
+    C.aW(I, J) = I > 0 ? -acc[0][1] : 0.0;
+    C.aN(I, J) = J + 1 < ncy ? -acc[1][2] : 0.0;
+    C.aS(I, J) = J > 0 ? -acc[1][0] : 0.0;
+    C.aNE(I, J) = (I + 1 < ncx && J + 1 < ncy) ? -acc[2][2] : 0.0;
+    C.aNW(I, J) = (I > 0 && J + 1 < ncy) ? -acc[0][2] : 0.0;
+    C.aSE(I, J) = (I + 1 < ncx && J > 0) ? -acc[2][0] : 0.0;
+    C.aSW(I, J) = (I > 0 && J > 0) ? -acc[0][0] : 0.0;
+  }
+};
+
+/// Coarse right-hand side = P^T r; coarse initial guess = 0.
+struct RestrictResidual {
+  View2D r;  // fine
+  ProlongationWeights P;
+  View2D bc, xc;  // coarse
+  int nx = 0, ny = 0, cx = 2, cy = 2;
+  KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
+    const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
+    double sum = 0.0;
+    for (int pi = fi - 1; pi <= fi + 1; ++pi) {
+      if (pi < 0 || pi >= nx) continue;
+      for (int pj = fj - 1; pj <= fj + 1; ++pj) {
+        if (pj < 0 || pj >= ny) continue;
+        const double w = prolongation_weight(P, nx, ny, cx, cy, pi, pj, I, J);
+        if (w != 0.0) sum += w * r(pi, pj);
+      }
+    }
+    bc(I, J) = sum;
+    xc(I, J) = 0.0;
+  }
+};
+
+/// The prolonged correction at fine node (i, j).
+KOKKOS_INLINE_FUNCTION double prolonged(const ProlongationWeights& P, const View2D& xc, int nx,
+                                        int ny, int cx, int cy, int i, int j) {
+  int il, ih, jl, jh;
+  coarse_neighbours(i, nx, cx, il, ih);
+  coarse_neighbours(j, ny, cy, jl, jh);
+  double e = P.w00(i, j) * xc(il, jl);
+  if (ih != il) e += P.w10(i, j) * xc(ih, jl);
+  if (jh != jl) e += P.w01(i, j) * xc(il, jh);
+  if (ih != il && jh != jl) e += P.w11(i, j) * xc(ih, jh);
+  return e;
+}
+
+/// x += scale * P xc (overwrite = true: x = P xc), row by row.
+struct ProlongCorrection {
+  View2D x, xc;
+  ProlongationWeights P;
+  double scale = 1.0;
+  int nx = 0, ny = 0, cx = 2, cy = 2;
+  bool overwrite = false;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    for (int j = 0; j < ny; ++j) {
+      const double e = scale * prolonged(P, xc, nx, ny, cx, cy, i, j);
+      x(i, j) = overwrite ? e : x(i, j) + e;
+    }
+  }
+};
+
+/// Full-multigrid start: decoupled (Dirichlet) nodes take their value b/aP, the others 0.
+struct DirichletLift {
+  View2D aP, b, mask, x;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    x(i, j) = mask(i, j) != 0.0 ? 0.0 : b(i, j) / aP(i, j);
+  }
+};
+
+/// Counts non-finite values of a field (diagnostics on the failure path only).
+struct CountNonFinite {
+  View2D f;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& count) const {
+    if (!kmath::isfinite(f(i, j))) ++count;
+  }
+};
+
+}  // namespace liftoff

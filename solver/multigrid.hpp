@@ -1,0 +1,98 @@
+#pragma once
+// Multigrid for five-point systems (solver/stencil.hpp) on any grid size: Galerkin coarse levels
+// (R A P, nine-point) with operator-dependent prolongation (black-box multigrid), alternating
+// zebra line relaxation on every level, V/W/F cycles, full multigrid for cold starts.
+// See docs/multigrid.md for the method, the measurements behind the defaults and the limits.
+//
+// Usage: Multigrid mg; mg.setup(nx, ny, opts);   // allocates every level, once
+//        MultigridResult res = mg.solve(A, x);   // x: initial guess in, solution out
+// A solve allocates nothing; its result does not depend on the number of threads.
+#include <string>
+#include <vector>
+
+#include "kernels/line_smoother.hpp"
+#include "kernels/types.hpp"
+#include "solver/stencil.hpp"
+
+namespace liftoff {
+
+struct MultigridOptions {
+  int max_levels = 0;  ///< 0: coarsen until both directions have <= 5 lines
+  enum class Cycle { V, W, F } cycle = Cycle::V;
+  int pre_sweeps = 1, post_sweeps = 1;  ///< one sweep = x-lines (even, odd) then y-lines (even, odd)
+  int coarse_sweeps = 20;               ///< sweeps on the coarsest level
+  int max_cycles = 100;
+  double tolerance = 1e-10;  ///< on the residual 2-norm, relative to the initial residual
+  /// Factor on each prolonged correction (1: plain Galerkin correction; > 1 over-correction).
+  double correction_scale = 1.0;
+};
+
+struct MultigridResult {
+  int cycles = 0;                    ///< cycles (relax_only: sweeps) done
+  double initial_residual = 0.0;     ///< 2-norm of b - A x at entry
+  double final_residual = 0.0;       ///< 2-norm at exit
+  double convergence_factor = 0.0;   ///< (final / initial)^(1 / cycles)
+  std::vector<double> history;       ///< residual 2-norm at entry and after every cycle
+  bool converged = false;            ///< final <= tolerance * initial
+  double seconds = 0.0;              ///< wall time of the solve (device fenced)
+};
+
+class Multigrid {
+ public:
+  /// Allocates every level for an nx x ny fine grid (nx, ny >= 1). Call again to resize.
+  void setup(int nx, int ny, const MultigridOptions& options);
+
+  /// Cycles from the initial guess in x until the residual 2-norm drops by `tolerance` or
+  /// `max_cycles` is reached. A must be nx x ny as set up (aP != 0 on every row). Throws
+  /// liftoff::Error naming level and cycle on a zero pivot, a NaN or a residual growth > 1e6.
+  MultigridResult solve(const Stencil5& A, View2D x);
+
+  /// Full multigrid for a cold start (x's input is ignored): Dirichlet lift, coarse-to-fine
+  /// pass with one cycle per level, then cycles as solve(). cycles counts the FMG pass as one.
+  MultigridResult solve_fmg(const Stencil5& A, View2D x);
+
+  /// Baseline: alternating zebra line relaxation on the fine grid alone, until the residual
+  /// drops by tol or max_sweeps sweeps (cycles = sweeps).
+  MultigridResult relax_only(const Stencil5& A, View2D x, int max_sweeps, double tol);
+
+  int levels() const { return static_cast<int>(levels_.size()); }
+  /// Grid size of level l (0 = finest).
+  int level_nx(int l) const { return levels_.at(l).nx; }
+  int level_ny(int l) const { return levels_.at(l).ny; }
+  const MultigridOptions& options() const { return options_; }
+
+ private:
+  struct Level {
+    int nx = 0, ny = 0;
+    int cx = 1, cy = 1;  ///< coarsening to the next level per direction (2: every other line)
+    StencilFields A;     ///< level 0: the caller's five-point system; coarse: nine-point, owned
+    View2D x, r, work, mask;
+    ProlongationWeights P;  ///< from the next coarser level to this one (not on the coarsest)
+    View1D partial;     ///< per-row sums of squares (deterministic norms)
+    HostView1D host_partial;
+  };
+
+  // setup / hierarchy (multigrid_setup.cpp)
+  void bind_fine(const Stencil5& A, View2D x);
+  void build_hierarchy();
+  // relaxation (multigrid_relax.cpp)
+  void relax(int l, int sweeps);
+  void sweep_direction(int l, int direction);
+  // transfer (multigrid_transfer.cpp)
+  void coarse_operator(int l);
+  void restrict_residual(int l);
+  void correct(int l);
+  void prolong(int l, double scale, bool overwrite);
+  // solve (multigrid_solve.cpp)
+  double residual(int l);  ///< r = b - A x on level l; returns the 2-norm
+  void cycle(int l, MultigridOptions::Cycle type);
+  void check_residual(double norm, double initial, int cycle_index, const char* where);
+  [[noreturn]] void fail_non_finite(int cycle_index, const char* where);
+  double host_sum(const View1D& partial, const HostView1D& host, int n) const;
+
+  MultigridOptions options_;
+  std::vector<Level> levels_;
+  int cycle_index_ = 0;  ///< for error messages
+};
+
+}  // namespace liftoff

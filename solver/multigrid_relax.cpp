@@ -1,0 +1,83 @@
+// Multigrid relaxation: alternating-direction zebra line relaxation (x-lines even then odd,
+// then y-lines even then odd), one Thomas solve per line, and the single-grid baseline.
+#include <cmath>
+#include <string>
+
+#include "kernels/line_smoother.hpp"
+#include "solver/error.hpp"
+#include "solver/multigrid.hpp"
+
+namespace liftoff {
+
+namespace {
+template <bool Nine>
+int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, int nx, int ny,
+                 int direction, int colour) {
+  const int count = zebra_lines_of_colour(direction == 0 ? ny : nx, colour);
+  int bad_line = 0;
+  if (count <= 0) return bad_line;
+  Kokkos::parallel_reduce(
+      direction == 0 ? "liftoff::LineSmoother::sweep_x" : "liftoff::LineSmoother::sweep_y",
+      RangePolicy(0, count), ZebraLineSweep<Nine>{A, x, work, nx, ny, direction, colour},
+      Kokkos::Max<int>(bad_line));
+  return bad_line;
+}
+}  // namespace
+
+void Multigrid::sweep_direction(int l, int direction) {
+  Level& lev = levels_[l];
+  for (int colour = 0; colour < 2; ++colour) {
+    const int bad_line =
+        l == 0 ? sweep_colour<false>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour)
+               : sweep_colour<true>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour);
+    if (bad_line > 0) {  // the Max reducer starts from INT_MIN
+      throw Error("Multigrid: zero pivot in the tridiagonal solve of " +
+                  std::string(direction == 0 ? "x-line j = " : "y-line i = ") +
+                  std::to_string(bad_line - 1) + " on level " + std::to_string(l) + " (" +
+                  std::to_string(lev.nx) + " x " + std::to_string(lev.ny) + ") in cycle " +
+                  std::to_string(cycle_index_));
+    }
+  }
+}
+
+void Multigrid::relax(int l, int sweeps) {
+  ProfileRegion region("liftoff::Multigrid::relax");
+  for (int s = 0; s < sweeps; ++s) {
+    sweep_direction(l, 0);
+    sweep_direction(l, 1);
+  }
+}
+
+MultigridResult Multigrid::relax_only(const Stencil5& A, View2D x, int max_sweeps, double tol) {
+  ProfileRegion region("liftoff::Multigrid::relax_only");
+  LIFTOFF_REQUIRE(max_sweeps >= 0, "Multigrid::relax_only: max_sweeps < 0");
+  Kokkos::fence();
+  Kokkos::Timer timer;
+  bind_fine(A, x);
+  MultigridResult res;
+  cycle_index_ = 0;
+  res.initial_residual = residual(0);
+  res.history.push_back(res.initial_residual);
+  double norm = res.initial_residual;
+  if (!std::isfinite(norm)) fail_non_finite(0, "initial residual");
+  const double target = tol * res.initial_residual;
+  while (norm > target && res.cycles < max_sweeps) {
+    cycle_index_ = ++res.cycles;
+    sweep_direction(0, 0);
+    sweep_direction(0, 1);
+    norm = residual(0);
+    res.history.push_back(norm);
+    check_residual(norm, res.initial_residual, res.cycles, "relaxation sweep");
+  }
+  res.final_residual = norm;
+  res.converged = norm <= target;
+  res.convergence_factor =
+      (res.cycles > 0 && res.initial_residual > 0.0)
+          ? std::pow(res.final_residual / res.initial_residual, 1.0 / res.cycles)
+          : 0.0;
+  Kokkos::fence();
+  res.seconds = timer.seconds();
+  return res;
+}
+
+}  // namespace liftoff

@@ -1,0 +1,115 @@
+// Multigrid set-up: the level hierarchy (sizes and every View, allocated once) and, per solve,
+// the prolongation weights and Galerkin coarse operators of the caller's system.
+#include <string>
+
+#include "kernels/line_smoother.hpp"
+#include "solver/error.hpp"
+#include "solver/multigrid.hpp"
+
+namespace liftoff {
+
+namespace {
+constexpr int kCoarsestLines = 5;  // a direction with more lines than this is coarsened
+
+View2D field(const std::string& tag, const char* name, int nx, int ny) {
+  return View2D(tag + "." + name, nx, ny);
+}
+}  // namespace
+
+void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
+  ProfileRegion region("liftoff::Multigrid::setup");
+  LIFTOFF_REQUIRE(nx >= 1 && ny >= 1, "Multigrid::setup: grid " + std::to_string(nx) + " x " +
+                                          std::to_string(ny) + " is empty");
+  LIFTOFF_REQUIRE(options.max_levels >= 0, "Multigrid::setup: max_levels < 0");
+  LIFTOFF_REQUIRE(options.pre_sweeps >= 0 && options.post_sweeps >= 0 &&
+                      options.pre_sweeps + options.post_sweeps >= 1,
+                  "Multigrid::setup: need at least one pre- or post-smoothing sweep");
+  LIFTOFF_REQUIRE(options.coarse_sweeps >= 1, "Multigrid::setup: coarse_sweeps < 1");
+  LIFTOFF_REQUIRE(options.max_cycles >= 1, "Multigrid::setup: max_cycles < 1");
+  LIFTOFF_REQUIRE(options.tolerance >= 0.0, "Multigrid::setup: tolerance < 0");
+  LIFTOFF_REQUIRE(options.correction_scale > 0.0, "Multigrid::setup: correction_scale <= 0");
+  options_ = options;
+  levels_.clear();
+
+  int lx = nx, ly = ny;
+  for (int l = 0;; ++l) {
+    Level lev;
+    lev.nx = lx;
+    lev.ny = ly;
+    const bool last = (options.max_levels > 0 && l + 1 >= options.max_levels) ||
+                      (lx <= kCoarsestLines && ly <= kCoarsestLines);
+    lev.cx = (!last && lx > kCoarsestLines) ? 2 : 1;
+    lev.cy = (!last && ly > kCoarsestLines) ? 2 : 1;
+    const std::string tag = "liftoff::Multigrid::level" + std::to_string(l);
+    if (l > 0) {  // level 0 uses the caller's system and solution
+      lev.A.aP = field(tag, "aP", lx, ly);
+      lev.A.aE = field(tag, "aE", lx, ly);
+      lev.A.aW = field(tag, "aW", lx, ly);
+      lev.A.aN = field(tag, "aN", lx, ly);
+      lev.A.aS = field(tag, "aS", lx, ly);
+      lev.A.aNE = field(tag, "aNE", lx, ly);
+      lev.A.aNW = field(tag, "aNW", lx, ly);
+      lev.A.aSE = field(tag, "aSE", lx, ly);
+      lev.A.aSW = field(tag, "aSW", lx, ly);
+      lev.A.b = field(tag, "b", lx, ly);
+      lev.x = field(tag, "x", lx, ly);
+    }
+    lev.r = field(tag, "r", lx, ly);
+    lev.work = field(tag, "work", lx, ly);
+    lev.mask = field(tag, "mask", lx, ly);
+    if (!last) {
+      lev.P.w00 = field(tag, "P.w00", lx, ly);
+      lev.P.w10 = field(tag, "P.w10", lx, ly);
+      lev.P.w01 = field(tag, "P.w01", lx, ly);
+      lev.P.w11 = field(tag, "P.w11", lx, ly);
+    }
+    lev.partial = View1D(tag + ".partial", lx);
+    lev.host_partial = Kokkos::create_mirror_view(lev.partial);
+    levels_.push_back(lev);
+    if (last) break;
+    lx = lev.cx == 2 ? lx / 2 + 1 : lx;
+    ly = lev.cy == 2 ? ly / 2 + 1 : ly;
+  }
+}
+
+void Multigrid::bind_fine(const Stencil5& A, View2D x) {
+  LIFTOFF_REQUIRE(!levels_.empty(), "Multigrid: solve before setup");
+  Level& f = levels_[0];
+  LIFTOFF_REQUIRE(A.nx == f.nx && A.ny == f.ny && static_cast<int>(A.aP.extent(0)) == f.nx &&
+                      static_cast<int>(A.aP.extent(1)) == f.ny,
+                  "Multigrid: system is " + std::to_string(A.nx) + " x " + std::to_string(A.ny) +
+                      " but the solver was set up for " + std::to_string(f.nx) + " x " +
+                      std::to_string(f.ny));
+  LIFTOFF_REQUIRE(static_cast<int>(x.extent(0)) == f.nx && static_cast<int>(x.extent(1)) == f.ny,
+                  "Multigrid: solution view is " + std::to_string(x.extent(0)) + " x " +
+                      std::to_string(x.extent(1)) + ", expected " + std::to_string(f.nx) +
+                      " x " + std::to_string(f.ny));
+  // The line kernels walk all fields with x's strides.
+  const View2D* fields[] = {&A.aP, &A.aE, &A.aW, &A.aN, &A.aS, &A.b, &f.work};
+  for (const View2D* v : fields)
+    LIFTOFF_REQUIRE(v->stride(0) == x.stride(0) && v->stride(1) == x.stride(1),
+                    "Multigrid: the system's fields and the solution must share one layout");
+  // Shallow copies of the caller's Views; the corners stay empty (five-point).
+  f.A.aP = A.aP;
+  f.A.aE = A.aE;
+  f.A.aW = A.aW;
+  f.A.aN = A.aN;
+  f.A.aS = A.aS;
+  f.A.b = A.b;
+  f.x = x;
+}
+
+void Multigrid::build_hierarchy() {
+  ProfileRegion region("liftoff::Multigrid::coarse_operators");
+  for (int l = 0; l < levels(); ++l) {
+    Level& lev = levels_[l];
+    const MDPolicy2D all({0, 0}, {lev.nx, lev.ny});
+    if (l == 0)
+      Kokkos::parallel_for("liftoff::Multigrid::mask", all, CouplingMask<false>{lev.A, lev.mask});
+    else
+      Kokkos::parallel_for("liftoff::Multigrid::mask", all, CouplingMask<true>{lev.A, lev.mask});
+    if (l + 1 < levels()) coarse_operator(l);
+  }
+}
+
+}  // namespace liftoff

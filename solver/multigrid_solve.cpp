@@ -1,0 +1,191 @@
+// Multigrid solve: residuals with deterministic norms, V/W/F cycles, full multigrid, and the
+// checks that stop a solve on NaN or divergence.
+#include <cmath>
+#include <string>
+
+#include "kernels/line_smoother.hpp"
+#include "solver/error.hpp"
+#include "solver/multigrid.hpp"
+
+namespace liftoff {
+
+namespace {
+constexpr double kDivergenceGrowth = 1e6;
+
+void finish(MultigridResult& res, double tolerance, const Kokkos::Timer& timer) {
+  res.final_residual = res.history.back();
+  res.converged = res.final_residual <= tolerance * res.initial_residual;
+  res.convergence_factor =
+      (res.cycles > 0 && res.initial_residual > 0.0)
+          ? std::pow(res.final_residual / res.initial_residual, 1.0 / res.cycles)
+          : 0.0;
+  Kokkos::fence();
+  res.seconds = timer.seconds();
+}
+}  // namespace
+
+// Row partial sums are added on the host in a fixed order: the norm, and every decision taken
+// from it, is the same for any number of threads.
+double Multigrid::host_sum(const View1D& partial, const HostView1D& host, int n) const {
+  Kokkos::deep_copy(host, partial);
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += host(i);
+  return s;
+}
+
+double Multigrid::residual(int l) {
+  Level& lev = levels_[l];
+  const RangePolicy rows(0, lev.nx);
+  if (l == 0)
+    Kokkos::parallel_for("liftoff::Multigrid::residual", rows,
+                         ResidualRows<false>{lev.A, lev.x, lev.r, lev.partial, lev.nx, lev.ny});
+  else
+    Kokkos::parallel_for("liftoff::Multigrid::residual", rows,
+                         ResidualRows<true>{lev.A, lev.x, lev.r, lev.partial, lev.nx, lev.ny});
+  return std::sqrt(host_sum(lev.partial, lev.host_partial, lev.nx));
+}
+
+void Multigrid::fail_non_finite(int cycle_index, const char* where) {
+  std::string detail;
+  for (int l = 0; l < levels(); ++l) {
+    const Level& lev = levels_[l];
+    const View2D fields[] = {lev.A.aP,  lev.A.aE,  lev.A.aW,  lev.A.aN,  lev.A.aS, lev.A.aNE,
+                             lev.A.aNW, lev.A.aSE, lev.A.aSW, lev.A.b,   lev.x};
+    const char* names[] = {"aP", "aE", "aW", "aN", "aS", "aNE", "aNW", "aSE", "aSW", "b", "x"};
+    for (int k = 0; k < 11; ++k) {
+      if (fields[k].data() == nullptr) continue;
+      int count = 0;
+      Kokkos::parallel_reduce("liftoff::Multigrid::count_non_finite",
+                              MDPolicy2D({0, 0}, {lev.nx, lev.ny}), CountNonFinite{fields[k]},
+                              count);
+      if (count > 0) {
+        detail = "first non-finite values on level " + std::to_string(l) + " (" +
+                 std::to_string(lev.nx) + " x " + std::to_string(lev.ny) + "): " +
+                 std::to_string(count) + " in " + names[k];
+        break;
+      }
+    }
+    if (!detail.empty()) break;
+  }
+  throw Error("Multigrid: non-finite residual on level 0 (" + std::to_string(levels_[0].nx) +
+              " x " + std::to_string(levels_[0].ny) + ", " + where + ") in cycle " +
+              std::to_string(cycle_index) + "; " +
+              (detail.empty() ? std::string("no non-finite field found") : detail));
+}
+
+void Multigrid::check_residual(double norm, double initial, int cycle_index, const char* where) {
+  if (!std::isfinite(norm)) fail_non_finite(cycle_index, where);
+  if (norm > kDivergenceGrowth * initial)
+    throw Error("Multigrid: diverging on level 0 (" + std::to_string(levels_[0].nx) + " x " +
+                std::to_string(levels_[0].ny) + "): residual " + std::to_string(norm) +
+                " after " + where + " " + std::to_string(cycle_index) + " is more than 1e6 x the initial " +
+                std::to_string(initial));
+}
+
+void Multigrid::cycle(int l, MultigridOptions::Cycle type) {
+  if (l + 1 == levels()) {
+    relax(l, options_.coarse_sweeps);
+    return;
+  }
+  relax(l, options_.pre_sweeps);
+  residual(l);
+  restrict_residual(l);
+  switch (type) {
+    case MultigridOptions::Cycle::V:
+      cycle(l + 1, type);
+      break;
+    case MultigridOptions::Cycle::W:
+      cycle(l + 1, type);
+      // On the coarsest level a second visit would only repeat its relaxation sweeps.
+      if (l + 2 < levels()) cycle(l + 1, type);
+      break;
+    case MultigridOptions::Cycle::F:
+      cycle(l + 1, MultigridOptions::Cycle::F);
+      if (l + 2 < levels()) cycle(l + 1, MultigridOptions::Cycle::V);
+      break;
+  }
+  correct(l);
+  relax(l, options_.post_sweeps);
+}
+
+MultigridResult Multigrid::solve(const Stencil5& A, View2D x) {
+  ProfileRegion region("liftoff::Multigrid::solve");
+  Kokkos::fence();
+  Kokkos::Timer timer;
+  bind_fine(A, x);
+  build_hierarchy();
+  MultigridResult res;
+  cycle_index_ = 0;
+  res.initial_residual = residual(0);
+  res.history.push_back(res.initial_residual);
+  if (!std::isfinite(res.initial_residual)) fail_non_finite(0, "initial residual");
+  const double target = options_.tolerance * res.initial_residual;
+  double norm = res.initial_residual;
+  while (norm > target && res.cycles < options_.max_cycles) {
+    cycle_index_ = ++res.cycles;
+    {
+      ProfileRegion c("liftoff::Multigrid::cycle");
+      cycle(0, options_.cycle);
+    }
+    norm = residual(0);
+    res.history.push_back(norm);
+    check_residual(norm, res.initial_residual, res.cycles, "cycle");
+  }
+  finish(res, options_.tolerance, timer);
+  return res;
+}
+
+MultigridResult Multigrid::solve_fmg(const Stencil5& A, View2D x) {
+  ProfileRegion region("liftoff::Multigrid::solve_fmg");
+  Kokkos::fence();
+  Kokkos::Timer timer;
+  bind_fine(A, x);
+  build_hierarchy();
+  Level& f = levels_[0];
+  Kokkos::parallel_for("liftoff::Multigrid::dirichlet_lift", MDPolicy2D({0, 0}, {f.nx, f.ny}),
+                       DirichletLift{f.A.aP, f.A.b, f.mask, f.x});
+  MultigridResult res;
+  cycle_index_ = 0;
+  res.initial_residual = residual(0);
+  res.history.push_back(res.initial_residual);
+  if (!std::isfinite(res.initial_residual)) fail_non_finite(0, "initial residual");
+  if (res.initial_residual == 0.0) {
+    finish(res, options_.tolerance, timer);
+    return res;
+  }
+  {
+    ProfileRegion fmg("liftoff::Multigrid::fmg_pass");
+    cycle_index_ = 1;
+    // Down: the correction equations A_l e_l = R r_{l-1}, each from a zero guess (r_l = b_l).
+    const int L = levels();
+    for (int l = 0; l + 1 < L; ++l) {
+      if (l > 0) residual(l);
+      restrict_residual(l);
+    }
+    relax(L - 1, options_.coarse_sweeps);
+    // Up: interpolate each level's solution as the next finer one's start, then one cycle.
+    for (int l = L - 2; l >= 0; --l) {
+      prolong(l, 1.0, false);
+      cycle(l, options_.cycle);
+    }
+  }
+  res.cycles = 1;
+  double norm = residual(0);
+  res.history.push_back(norm);
+  check_residual(norm, res.initial_residual, 1, "full-multigrid pass");
+  const double target = options_.tolerance * res.initial_residual;
+  while (norm > target && res.cycles < options_.max_cycles) {
+    cycle_index_ = ++res.cycles;
+    {
+      ProfileRegion c("liftoff::Multigrid::cycle");
+      cycle(0, options_.cycle);
+    }
+    norm = residual(0);
+    res.history.push_back(norm);
+    check_residual(norm, res.initial_residual, res.cycles, "cycle");
+  }
+  finish(res, options_.tolerance, timer);
+  return res;
+}
+
+}  // namespace liftoff

@@ -1,0 +1,55 @@
+// Multigrid inter-level transfers: operator-dependent prolongation weights, Galerkin coarse
+// operators R A P, residual restriction R = P^T, and the prolongation of coarse corrections.
+#include <cmath>
+
+#include "kernels/line_smoother.hpp"
+#include "solver/multigrid.hpp"
+
+namespace liftoff {
+
+namespace {
+template <bool Nine>
+void weights_and_operator(const StencilFields& A, const View2D& mask,
+                          const ProlongationWeights& P, const StencilFields& C, int nx, int ny,
+                          int cx, int cy, int ncx, int ncy) {
+  const MDPolicy2D fine({0, 0}, {nx, ny});
+  Kokkos::parallel_for("liftoff::Multigrid::edge_weights", fine,
+                       EdgeWeights<Nine>{A, mask, P, nx, ny, cx, cy});
+  Kokkos::parallel_for("liftoff::Multigrid::centre_weights", fine,
+                       CentreWeights<Nine>{A, mask, P, nx, ny, cx, cy});
+  Kokkos::parallel_for("liftoff::Multigrid::galerkin", MDPolicy2D({0, 0}, {ncx, ncy}),
+                       GalerkinOperator<Nine>{A, P, C, nx, ny, cx, cy, ncx, ncy});
+}
+}  // namespace
+
+void Multigrid::coarse_operator(int l) {
+  const Level& f = levels_[l];
+  const Level& c = levels_[l + 1];
+  if (l == 0)
+    weights_and_operator<false>(f.A, f.mask, f.P, c.A, f.nx, f.ny, f.cx, f.cy, c.nx, c.ny);
+  else
+    weights_and_operator<true>(f.A, f.mask, f.P, c.A, f.nx, f.ny, f.cx, f.cy, c.nx, c.ny);
+}
+
+void Multigrid::restrict_residual(int l) {
+  const Level& f = levels_[l];
+  const Level& c = levels_[l + 1];
+  RestrictResidual op{f.r, f.P, c.A.b, c.x, f.nx, f.ny, f.cx, f.cy};
+  Kokkos::parallel_for("liftoff::Multigrid::restrict", MDPolicy2D({0, 0}, {c.nx, c.ny}), op);
+}
+
+void Multigrid::prolong(int l, double scale, bool overwrite) {
+  const Level& f = levels_[l];
+  const Level& c = levels_[l + 1];
+  ProlongCorrection op{overwrite ? f.work : f.x, c.x, f.P, scale, f.nx, f.ny, f.cx, f.cy,
+                       overwrite};
+  Kokkos::parallel_for("liftoff::Multigrid::prolong", RangePolicy(0, f.nx), op);
+}
+
+// Adds the (scaled) coarse correction of level l+1 to x on level l.
+void Multigrid::correct(int l) {
+  ProfileRegion region("liftoff::Multigrid::correct");
+  prolong(l, options_.correction_scale, false);
+}
+
+}  // namespace liftoff
