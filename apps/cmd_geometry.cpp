@@ -62,7 +62,11 @@ render::ImageRGB8 depth_map(const Slider& s, const Clearance& c, const std::stri
       lo = std::min(lo, c.h_recess_cv(i, j));
       hi = std::max(hi, c.h_recess_cv(i, j));
     }
-  const render::ColorMap map{hi, lo};  // deepest -> dark end, shallowest -> bright end
+  // Shallow bright, deep dark; logarithmic in the depth below the shallowest point, so that
+  // levels of a few tens of nanometres stay apart beside a micrometre-deep base recess.
+  render::ColorMap map{lo, hi};
+  map.reversed = true;
+  map.log_floor = 10e-9;
   const int x0 = margin, y0 = margin;
   render::draw_field(img, x0, y0, map_w, map_h, c.grid.x.node_m, c.grid.y.node_m,
                      [&](int i, int j) { return c.h_recess_cv(i, j); }, map);
@@ -85,9 +89,11 @@ render::ImageRGB8 depth_map(const Slider& s, const Clearance& c, const std::stri
   render::draw_text(img, x0, y0 + map_h + 8, "leading edge", black);
   render::draw_text(img, x0 + map_w - render::text_width("trailing edge"), y0 + map_h + 8,
                     "trailing edge", black);
-  // Colour bar in nm, shallow at the top.
-  const render::ColorMap bar{hi, lo};
-  render::draw_colour_bar(img, x0 + map_w + bar_gap, y0, bar_w, map_h, bar, "recess nm", 1e9, 5);
+  // Colour bar in nm, shallow at the top, labelled at the extremes and the recess levels.
+  std::vector<double> ticks{lo, hi};
+  for (const RecessLevel& l : recess_levels(c)) ticks.push_back(l.depth_m);
+  render::draw_colour_bar(img, x0 + map_w + bar_gap, y0, bar_w, map_h, map, "recess nm", 1e9,
+                          ticks);
   return img;
 }
 

@@ -74,7 +74,20 @@ RGB viridis(double t) {
 
 double ColorMap::unit(double v) const {
   if (!(hi != lo)) return 0.5;
-  return std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
+  double t;
+  if (log_floor > 0.0)
+    t = std::log1p(std::max(0.0, v - lo) / log_floor) / std::log1p((hi - lo) / log_floor);
+  else
+    t = (v - lo) / (hi - lo);
+  t = std::clamp(t, 0.0, 1.0);
+  return reversed ? 1.0 - t : t;
+}
+
+double ColorMap::value_at(double t) const {
+  t = std::clamp(t, 0.0, 1.0);
+  if (reversed) t = 1.0 - t;
+  if (log_floor > 0.0) return lo + log_floor * std::expm1(t * std::log1p((hi - lo) / log_floor));
+  return lo + t * (hi - lo);
 }
 
 RGB ColorMap::operator()(double v) const {
@@ -121,10 +134,19 @@ void draw_text(ImageRGB8& img, int x, int y, const std::string& text, RGB colour
 
 int draw_colour_bar(ImageRGB8& img, int x, int y, int w, int h, const ColorMap& map,
                     const std::string& title, double label_scale, int ticks, int font_scale) {
+  std::vector<double> values;
+  for (int k = 0; k < ticks && ticks >= 2; ++k)
+    values.push_back(map.value_at(static_cast<double>(k) / (ticks - 1)));
+  return draw_colour_bar(img, x, y, w, h, map, title, label_scale, values, font_scale);
+}
+
+int draw_colour_bar(ImageRGB8& img, int x, int y, int w, int h, const ColorMap& map,
+                    const std::string& title, double label_scale,
+                    const std::vector<double>& tick_values, int font_scale) {
   const RGB black{0, 0, 0};
   for (int r = 0; r < h; ++r) {
     const double t = h > 1 ? 1.0 - static_cast<double>(r) / (h - 1) : 0.5;
-    fill_rect(img, x, y + r, w, 1, map(map.lo + t * (map.hi - map.lo)));
+    fill_rect(img, x, y + r, w, 1, viridis(t));
   }
   draw_line(img, x - 1, y - 1, x + w, y - 1, black);
   draw_line(img, x - 1, y + h, x + w, y + h, black);
@@ -132,11 +154,18 @@ int draw_colour_bar(ImageRGB8& img, int x, int y, int w, int h, const ColorMap& 
   draw_line(img, x + w, y - 1, x + w, y + h, black);
   int width = w;
   const int th = text_height(font_scale);
-  for (int k = 0; k < ticks && ticks >= 2; ++k) {
-    const double t = static_cast<double>(k) / (ticks - 1);
+  const double vmin = std::min(map.lo, map.hi), vmax = std::max(map.lo, map.hi);
+  std::vector<int> used_rows;  // labels closer than a text line to a drawn one are skipped
+  for (double v : tick_values) {
+    if (!(v >= vmin - 1e-12 * (vmax - vmin) && v <= vmax + 1e-12 * (vmax - vmin))) continue;
+    const double t = map.unit(v);
     const int ry = y + h - 1 - static_cast<int>(std::lround(t * (h - 1)));
+    bool crowded = false;
+    for (int u : used_rows) crowded = crowded || std::abs(u - ry) < th + 2;
+    if (crowded) continue;
+    used_rows.push_back(ry);
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", (map.lo + t * (map.hi - map.lo)) * label_scale);
+    std::snprintf(buf, sizeof buf, "%.4g", v * label_scale);
     draw_line(img, x + w, ry, x + w + 4, ry, black);
     draw_text(img, x + w + 7, ry - th / 2, buf, black, font_scale);
     width = std::max(width, w + 7 + text_width(buf, font_scale));
