@@ -108,10 +108,23 @@ int run_geometry(const GeometryOptions& opt) {
   check_grid_memory(c.source_file, spec.nx, spec.ny);
   const int subsamples = opt.subsamples > 0 ? opt.subsamples : spec.geometry_subsamples;
   const Slider& s = c.slider;
-  const Grid grid = make_grid(s, spec);
-
+  // Grid and geometry errors know no file of their own: name the case's.
+  auto with_file = [&](const InputError& e) {
+    return e.file().empty() ? InputError(c.source_file, e.line(), e.field(), e.message()) : e;
+  };
+  Grid grid;
+  try {
+    grid = make_grid(s, spec);
+  } catch (const InputError& e) {
+    throw with_file(e);
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  const Clearance cl = build_clearance(s, grid, subsamples);
+  Clearance cl;
+  try {
+    cl = build_clearance(s, grid, subsamples);
+  } catch (const InputError& e) {
+    throw with_file(e);
+  }
   Kokkos::fence();
   const double t_raster = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int nx = grid.nx(), ny = grid.ny();

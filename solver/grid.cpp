@@ -83,31 +83,31 @@ Grid1D graded_grid_1d(int n, double extent_m, const std::vector<GridSection>& se
   int start_index = 0;
   for (size_t s = 0; s < sections.size(); ++s) {
     const GridSection& sec = sections[s];
-    const std::string field = "grid section " + std::to_string(s + 1);
+    const std::string field = "section[" + std::to_string(s + 1) + "]";
     const bool last = s + 1 == sections.size();
     double end = sec.end_m;
     if (last) {
       if (std::fabs(end - extent_m) > tol)
-        throw InputError("", 0, field + " end",
+        throw InputError("", 0, field + ".end_mm",
                          "the last section must end at the slider edge " + num(extent_m) +
                              " m, got " + num(end));
       if (sec.end_index != n - 1)
-        throw InputError("", 0, field + " end index",
+        throw InputError("", 0, field + ".end_index",
                          "the last section must end at node " + std::to_string(n - 1) +
                              ", got " + std::to_string(sec.end_index));
       end = extent_m;
     }
     if (!std::isfinite(end) || !(end > start + tol) || end > extent_m + tol)
-      throw InputError("", 0, field + " end",
+      throw InputError("", 0, field + ".end_mm",
                        "section ends must increase inside (0, " + num(extent_m) + "]: got " +
                            num(end) + " after " + num(start));
     if (sec.end_index <= start_index || sec.end_index > n - 1)
-      throw InputError("", 0, field + " end index",
+      throw InputError("", 0, field + ".end_index",
                        "end indices must increase inside (0, " + std::to_string(n - 1) +
                            "]: got " + std::to_string(sec.end_index) + " after " +
                            std::to_string(start_index));
     if (!(sec.ratio > 0.0) || !std::isfinite(sec.ratio))
-      throw InputError("", 0, field + " ratio",
+      throw InputError("", 0, field + ".ratio",
                        "expansion ratio must be positive and finite, got " + num(sec.ratio));
     const int m = sec.end_index - start_index;
     const std::vector<double> off = geometric_offsets(m, end - start, sec.ratio);
@@ -156,9 +156,24 @@ Grid make_grid(const Slider& slider, const GridSpec& spec) {
   Grid g;
   g.length_m = slider.length_m;
   g.width_m = slider.width_m;
-  g.x = graded_grid_1d(spec.nx, slider.length_m, spec.x_sections);
-  g.y = spec.symmetric_y ? symmetric_grid(spec.ny, slider.width_m, spec.y_sections)
-                         : graded_grid_1d(spec.ny, slider.width_m, spec.y_sections);
+  // Name the axis as the case file does: numerics.grid.x_section[2].end_index.
+  auto axis = [](const InputError& e, const char* a) {
+    std::string f = e.field();
+    if (f.rfind("section[", 0) == 0) f = std::string("numerics.grid.") + a + "_" + f;
+    else f = std::string("numerics.grid (") + a + "): " + f;
+    return InputError(e.file(), e.line(), f, e.message());
+  };
+  try {
+    g.x = graded_grid_1d(spec.nx, slider.length_m, spec.x_sections);
+  } catch (const InputError& e) {
+    throw axis(e, "x");
+  }
+  try {
+    g.y = spec.symmetric_y ? symmetric_grid(spec.ny, slider.width_m, spec.y_sections)
+                           : graded_grid_1d(spec.ny, slider.width_m, spec.y_sections);
+  } catch (const InputError& e) {
+    throw axis(e, "y");
+  }
   return g;
 }
 

@@ -77,7 +77,20 @@ void graded_grid_rejects_inconsistent_sections() {
   try {
     graded_grid_1d(65, L, S{{0.5e-3, 40, 1.0}, {1.0e-3, 60, 1.0}});
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("grid section 2"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "section[2].end_index") << e.what();
+  }
+  Slider s;
+  s.length_m = L;
+  s.width_m = 0.5e-3;
+  GridSpec spec;
+  spec.nx = 65;
+  spec.x_sections = S{{0.5e-3, 40, 1.0}, {1.0e-3, 60, 1.0}};
+  try {
+    make_grid(s, spec);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "numerics.grid.x_section[2].end_index") << e.what();
+    EXPECT_NE(e.message().find("64"), std::string::npos) << e.what();
   }
 }
 
