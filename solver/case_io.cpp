@@ -179,6 +179,12 @@ std::string read_text_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, 0, "", "is a folder, not a file");
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, "", "no such file");
+  // Only regular files (not /dev/zero, a FIFO...), and not absurdly large ones.
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, 0, "", "is not a regular file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > (64u << 20)) throw InputError(path, 0, "", "is larger than 64 MiB: not a case file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   std::ostringstream ss;

@@ -566,6 +566,7 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
     note(o, r, "numerics.grid.difmax_x", t[0], "difmax_x");
     note(o, r, "numerics.grid.decay_x", t[1], "decay_x");
     note(o, r, "numerics.grid.x_gradient", t[2], "ipmax_x");
+    note(o, r, "numerics.grid.x_adapt_to", t[3], "iadaptmode_x");
     r.skip("the difmax_y header");
     auto u = r.read(3, names({"difmax_y", "decay_y", "ipmax_y"}));
     g.difmax_y = r.number(u[0], "difmax_y");
