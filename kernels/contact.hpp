@@ -18,7 +18,8 @@
 
 namespace liftoff {
 
-/// Coefficients per table interval: pressure c0..c3, then area c0..c3 (one 64-byte line).
+/// Coefficients per table interval (one 64-byte line), interleaved so that the pressure and
+/// area cubics evaluate as pairs: [p0, a0, p1, a1, p2, a2, p3, a3], value = c0 + t(c1 + t(c2 + t c3)).
 constexpr int kContactCoefPerInterval = 8;
 
 /// Small fixed parameters of one run's table; they ride in functors by value.
@@ -115,8 +116,8 @@ KOKKOS_INLINE_FUNCTION void contact_integrals(const CoefView& coef, const Contac
   if (k >= p.n_intervals) k = p.n_intervals - 1;
   const double tau = x - k;
   const int b = kContactCoefPerInterval * k;
-  gp = coef(b) + tau * (coef(b + 1) + tau * (coef(b + 2) + tau * coef(b + 3)));
-  ga = coef(b + 4) + tau * (coef(b + 5) + tau * (coef(b + 6) + tau * coef(b + 7)));
+  gp = coef(b) + tau * (coef(b + 2) + tau * (coef(b + 4) + tau * coef(b + 6)));
+  ga = coef(b + 1) + tau * (coef(b + 3) + tau * (coef(b + 5) + tau * coef(b + 7)));
 }
 
 /// G_p alone (the pressure field without the area): half the table loads.
@@ -134,7 +135,7 @@ KOKKOS_INLINE_FUNCTION double contact_pressure_integral(const CoefView& coef,
   if (k >= p.n_intervals) k = p.n_intervals - 1;
   const double tau = x - k;
   const int b = kContactCoefPerInterval * k;
-  return coef(b) + tau * (coef(b + 1) + tau * (coef(b + 2) + tau * coef(b + 3)));
+  return coef(b) + tau * (coef(b + 2) + tau * (coef(b + 4) + tau * coef(b + 6)));
 }
 
 /// Scales from the nondimensional integrals to SI: p_c = pressure_scale G_p, A_r/A = area_scale G_a.
@@ -220,10 +221,11 @@ struct ContactReduceFunctor {
       if (gp > 0.0) {
         const double wy = width_y_m(j);
         const double fw = gp * wy;  // force per unit x-width / pressure scale
+        const double aw = ga * wy;
         f_sum += fw;
+        a_sum += aw;
         fy_sum += fw * (y_g_m - centre_y_m(j));
         fd_sum += fw * d;
-        a_sum += ga * wy;
         ++count;
       }
       if (!kmath::isfinite(d)) ++bad;

@@ -226,16 +226,17 @@ void AsperityContact::build_table() {
     for (int k = 0; k <= n; ++k)
       exact(kTableLow + k * dh, gp[k], dgp[k], ga[k], dga[k]);
     coef.assign(static_cast<size_t>(kContactCoefPerInterval) * n, 0.0);
+    // layout [p0, a0, p1, a1, p2, a2, p3, a3] (kernels/contact.hpp): stride 2
     auto hermite = [dh](double y0, double d0, double y1, double d1, double* c) {
       c[0] = y0;
-      c[1] = dh * d0;
-      c[2] = 3.0 * (y1 - y0) - dh * (2.0 * d0 + d1);
-      c[3] = 2.0 * (y0 - y1) + dh * (d0 + d1);
+      c[2] = dh * d0;
+      c[4] = 3.0 * (y1 - y0) - dh * (2.0 * d0 + d1);
+      c[6] = 2.0 * (y0 - y1) + dh * (d0 + d1);
     };
     for (int k = 0; k < n; ++k) {
       double* c = &coef[static_cast<size_t>(kContactCoefPerInterval) * k];
       hermite(gp[k], dgp[k], gp[k + 1], dgp[k + 1], c);
-      hermite(ga[k], dga[k], ga[k + 1], dga[k + 1], c + 4);
+      hermite(ga[k], dga[k], ga[k + 1], dga[k + 1], c + 1);
     }
     // measure at the midpoints
     double err = 0.0;
@@ -243,8 +244,8 @@ void AsperityContact::build_table() {
       double g, dg, a, da;
       exact(kTableLow + (k + 0.5) * dh, g, dg, a, da);
       const double* c = &coef[static_cast<size_t>(kContactCoefPerInterval) * k];
-      const double ig = c[0] + 0.5 * (c[1] + 0.5 * (c[2] + 0.5 * c[3]));
-      const double ia = c[4] + 0.5 * (c[5] + 0.5 * (c[6] + 0.5 * c[7]));
+      const double ig = c[0] + 0.5 * (c[2] + 0.5 * (c[4] + 0.5 * c[6]));
+      const double ia = c[1] + 0.5 * (c[3] + 0.5 * (c[5] + 0.5 * c[7]));
       if (g > 0) err = std::max(err, std::fabs(ig - g) / g);
       if (a > 0) err = std::max(err, std::fabs(ia - a) / a);
     }
