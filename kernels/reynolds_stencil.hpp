@@ -1,0 +1,235 @@
+#pragma once
+// Patankar control-volume discretisation of the nondimensional generalized Reynolds equation
+//   dX(Q̂ P H^3 dX P - Lx P H) + dY(Q̂ P H^3 dY P - Ly P H) = sigma dT(P H)
+// on node-centred control volumes. Written as a conservation law for zeta = P H with the flux
+//   J = Lambda H P - Gamma grad P,  Gamma = Q̂(PH) P H^3,
+// the residual of node P is R_P = sum_faces (outward J . n) length + squeeze(P) (= 0 when solved).
+// Face flux from node L to node R (Patankar, Numerical Heat Transfer, ch. 5):
+//   J = F P_L + a (P_L - P_R),   a = D A(|F|/D) + max(-F, 0),
+//   F = Lambda_f H_f len,  D = Gamma_f len / delta,  Gamma_f at P_f = (P_L + P_R)/2, H_f = face spacing
+// with A the scheme function (upwind 1, hybrid max(0, 1 - Pe/2), power law max(0,(1 - Pe/10)^5),
+// exponential Pe/(e^Pe - 1), central 1 - Pe/2). The Jacobian (Newton) adds the dependence of
+// Gamma on P through a; Picard drops it (frozen coefficients, an M-matrix).
+// The assembled system is in delta form, Patankar convention (solver/stencil.hpp):
+//   aP dP_P = aE dP_E + aW dP_W + aN dP_N + aS dP_S + b,  b = -R_P.
+#include "kernels/flow_factor.hpp"
+#include "kernels/types.hpp"
+
+namespace liftoff {
+
+/// Scheme codes (same order as liftoff::DiffScheme).
+enum ReynoldsSchemeCode : int { kUpwind = 0, kHybrid = 1, kPowerLaw = 2, kCentral = 3, kExponential = 4 };
+
+/// Patankar scheme function A(Pe) (Pe >= 0) and B(Pe) = d(D A(|F|/D))/dD = A - Pe A'(Pe).
+KOKKOS_INLINE_FUNCTION void scheme_function(int scheme, double pe, double& A, double& B) {
+  switch (scheme) {
+    case kUpwind:
+      A = 1.0;
+      B = 1.0;
+      break;
+    case kHybrid:
+      A = kmath::fmax(0.0, 1.0 - 0.5 * pe);
+      B = pe < 2.0 ? 1.0 : 0.0;
+      break;
+    case kCentral:
+      A = 1.0 - 0.5 * pe;
+      B = 1.0;
+      break;
+    case kExponential:
+      if (pe < 1e-4) {
+        A = 1.0 - 0.5 * pe + pe * pe / 12.0;
+        B = 1.0 - pe * pe / 12.0;
+      } else if (pe > 600.0) {
+        A = 0.0;
+        B = 0.0;
+      } else {
+        const double e = kmath::exp(pe);
+        A = pe / (e - 1.0);
+        B = pe * pe * e / ((e - 1.0) * (e - 1.0));
+      }
+      break;
+    default: {  // power law
+      const double t = 1.0 - 0.1 * pe;
+      if (t <= 0.0) {
+        A = 0.0;
+        B = 0.0;
+      } else {
+        const double t2 = t * t, t4 = t2 * t2;
+        A = t4 * t;
+        B = t4 * (1.0 + 0.4 * pe);
+      }
+    }
+  }
+}
+
+/// Flux from L to R through one face and its derivatives.
+/// lam: bearing number normal to the face; len: face length; geo = len / delta (nondim.).
+KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
+                                               double PL, double PR, double Hf, double lam,
+                                               double len, double geo, double& J, double& dJdL,
+                                               double& dJdR) {
+  const double Pf = 0.5 * (PL + PR);
+  double q, g;
+  ff.evaluate(Pf * Hf, q, g);
+  const double H3 = Hf * Hf * Hf;
+  const double D = geo * q * Pf * H3;
+  const double F = lam * Hf * len;
+  const double pe = D > 0.0 ? kmath::fabs(F) / D : 1e300;
+  double A, B;
+  scheme_function(scheme, pe, A, B);
+  const double a = D * A + kmath::fmax(-F, 0.0);
+  J = F * PL + a * (PL - PR);
+  dJdL = F + a;
+  dJdR = -a;
+  if (newton) {
+    const double dadP = B * geo * g * H3 * 0.5;  // d a / d P_L = d a / d P_R
+    dJdL += (PL - PR) * dadP;
+    dJdR += (PL - PR) * dadP;
+  }
+}
+
+/// Per-node assembly and residual. Views: P, h_* in metres (scaled by inv_hm), face data as in
+/// ReynoldsSolver (lambda per face; lenx/geox on x-faces (nx+1, ny); leny/geoy on y-faces
+/// (nx, ny+1)); area (nx, ny); squeeze: R += sq0 area H P - sold (sold precomputed).
+struct ReynoldsAssemble {
+  FlowFactorDevice ff;
+  ConstView2D P, h_cv, h_xf, h_yf;
+  ConstView2D lam_x, lam_y, len_x, geo_x, len_y, geo_y, area, sold;
+  View2D aP, aE, aW, aN, aS, b, R;
+  double inv_hm = 1.0;
+  double sq0 = 0.0;
+  int nx = 0, ny = 0, scheme = kPowerLaw;
+  bool newton = true, y_zero_flux = false, assemble = true;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    const bool dirichlet = i == 0 || i == nx - 1 || (!y_zero_flux && (j == 0 || j == ny - 1));
+    if (dirichlet) {
+      const double r = P(i, j) - 1.0;
+      R(i, j) = r;
+      if (assemble) {
+        aP(i, j) = 1.0;
+        aE(i, j) = aW(i, j) = aN(i, j) = aS(i, j) = 0.0;
+        b(i, j) = -r;
+      }
+      return;
+    }
+    const double Pp = P(i, j);
+    double res = 0.0, ap = 0.0, ae = 0.0, aw = 0.0, an = 0.0, as = 0.0;
+    double J, dL, dR;
+    // east face (x-face i+1): flux from P to E, outward
+    reynolds_face_flux(ff, scheme, newton, Pp, P(i + 1, j), h_xf(i + 1, j) * inv_hm,
+                       lam_x(i + 1, j), len_x(i + 1, j), geo_x(i + 1, j), J, dL, dR);
+    res += J;
+    ap += dL;
+    ae = -dR;
+    // west face (x-face i): flux from W to P, inward
+    reynolds_face_flux(ff, scheme, newton, P(i - 1, j), Pp, h_xf(i, j) * inv_hm, lam_x(i, j),
+                       len_x(i, j), geo_x(i, j), J, dL, dR);
+    res -= J;
+    ap -= dR;
+    aw = dL;
+    if (j + 1 < ny) {  // north face (y-face j+1)
+      reynolds_face_flux(ff, scheme, newton, Pp, P(i, j + 1), h_yf(i, j + 1) * inv_hm,
+                         lam_y(i, j + 1), len_y(i, j + 1), geo_y(i, j + 1), J, dL, dR);
+      res += J;
+      ap += dL;
+      an = -dR;
+    }
+    if (j > 0) {  // south face (y-face j)
+      reynolds_face_flux(ff, scheme, newton, P(i, j - 1), Pp, h_yf(i, j) * inv_hm, lam_y(i, j),
+                         len_y(i, j), geo_y(i, j), J, dL, dR);
+      res -= J;
+      ap -= dR;
+      as = dL;
+    }
+    if (sq0 != 0.0) {
+      const double Hc = h_cv(i, j) * inv_hm;
+      res += sq0 * area(i, j) * Hc * Pp - sold(i, j);
+      ap += sq0 * area(i, j) * Hc;
+    }
+    R(i, j) = res;
+    if (assemble) {
+      aP(i, j) = ap;
+      aE(i, j) = ae;
+      aW(i, j) = aw;
+      aN(i, j) = an;
+      aS(i, j) = as;
+      b(i, j) = -res;
+    }
+  }
+};
+
+/// sold(i,j) = sigma area (c1 (P H)^n - c2 (P H)^{n-1}) / dt  (implicit Euler: c2 = 0).
+struct ReynoldsSqueezeHistory {
+  ConstView2D P1, h1, P2, h2, area;
+  View2D sold;
+  double inv_hm = 1.0, k1 = 0.0, k2 = 0.0;  // k1 = sigma c1 / dt, k2 = sigma c2 / dt
+  bool has2 = false;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    double s = k1 * P1(i, j) * h1(i, j) * inv_hm;
+    if (has2) s -= k2 * P2(i, j) * h2(i, j) * inv_hm;
+    sold(i, j) = s * area(i, j);
+  }
+};
+
+/// Max-norm reducer over interior nodes of |R|.
+struct ReynoldsResidualMax {
+  ConstView2D R;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, double& m) const {
+    double v = kmath::fabs(R(i, j));
+    if (!(v == v)) v = 1e308;  // NaN: make it win (use with Kokkos::Max)
+    if (v > m) m = v;
+  }
+};
+
+/// rows(j) = sum_i R(i, j)^2, summed in i order (one row per work item: a deterministic
+/// 2-norm whatever the number of threads; the host adds the rows in order).
+struct ReynoldsResidualRows {
+  ConstView2D R;
+  View1D rows;
+  int nx = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int j) const {
+    double s = 0.0;
+    for (int i = 0; i < nx; ++i) s += R(i, j) * R(i, j);
+    rows(j) = s;
+  }
+};
+
+/// Step length limit for positivity: largest alpha <= 1 with P + alpha dP >= keep * P.
+struct ReynoldsPositivityStep {
+  ConstView2D P, dP;
+  double keep = 0.5;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, double& amin) const {
+    const double d = dP(i, j);
+    if (d < 0.0) {
+      const double a = (1.0 - keep) * P(i, j) / (-d);
+      if (a < amin) amin = a;
+    }
+    if (!(d == d)) amin = -1.0;  // NaN in the update
+  }
+};
+
+/// Pt = P + alpha dP; reduces max |alpha dP| (use with Kokkos::Max).
+struct ReynoldsUpdate {
+  ConstView2D P, dP;
+  View2D Pt;
+  double alpha = 1.0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, double& dmax) const {
+    const double d = alpha * dP(i, j);
+    Pt(i, j) = P(i, j) + d;
+    double v = kmath::fabs(d);
+    if (!(v == v)) v = 1e308;
+    if (v > dmax) dmax = v;
+  }
+};
+
+/// Counts nodes where P is not finite or not positive, or where the spacing is not positive.
+struct ReynoldsBadCount {
+  ConstView2D P;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {
+    const double p = P(i, j);
+    if (!(p > 0.0) || !kmath::isfinite(p)) ++n;
+  }
+};
+
+}  // namespace liftoff

@@ -1,0 +1,434 @@
+#include "solver/reynolds.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "kernels/air_forces.hpp"
+#include "kernels/reynolds_stencil.hpp"
+#include "solver/error.hpp"
+
+namespace liftoff {
+namespace {
+
+int scheme_code(DiffScheme s) {
+  switch (s) {
+    case DiffScheme::Upwind: return kUpwind;
+    case DiffScheme::Hybrid: return kHybrid;
+    case DiffScheme::PowerLaw: return kPowerLaw;
+    case DiffScheme::Central: return kCentral;
+    case DiffScheme::Exponential: return kExponential;
+  }
+  return kPowerLaw;
+}
+
+MDPolicy2D policy(int nx, int ny) { return MDPolicy2D({0, 0}, {nx, ny}); }
+
+}  // namespace
+
+void ReynoldsSolver::setup(const Grid& grid, const Case& c, const OperatingPoint& op,
+                           ReynoldsOptions opt) {
+  opt.scheme = c.numerics.scheme;
+  if (c.numerics.reynolds_tolerance > 0.0) opt.tolerance = c.numerics.reynolds_tolerance;
+  setup(grid, make_flow_factor(c.air, c.reference_height_m),
+        compute_bearing_numbers(grid, c.air, c.reference_height_m, op), c.reference_height_m, opt);
+}
+
+void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
+                           double reference_height_m, ReynoldsOptions opt) {
+  LIFTOFF_REQUIRE(grid.nx() >= 3 && grid.ny() >= (opt.y_boundary == YBoundary::ZeroFlux ? 1 : 3),
+                  "ReynoldsSolver: grid too small");
+  LIFTOFF_REQUIRE(grid.length_m > 0.0, "ReynoldsSolver: grid length must be > 0");
+  LIFTOFF_REQUIRE(reference_height_m > 0.0, "ReynoldsSolver: reference height must be > 0");
+  LIFTOFF_REQUIRE(opt.tolerance > 0.0 && opt.max_iterations > 0 && opt.max_pressure_drop > 0.0 &&
+                      opt.max_pressure_drop < 1.0,
+                  "ReynoldsSolver: bad options");
+  grid_ = grid;
+  opt_ = opt;
+  ff_ = std::move(ff);
+  bn_ = std::move(bn);
+  hm_ = reference_height_m;
+  nx_ = grid.nx();
+  ny_ = grid.ny();
+  LIFTOFF_REQUIRE(static_cast<int>(bn_.lambda_xface.extent(0)) == nx_ + 1 &&
+                      static_cast<int>(bn_.lambda_xface.extent(1)) == ny_ &&
+                      static_cast<int>(bn_.lambda_yface.extent(0)) == nx_ &&
+                      static_cast<int>(bn_.lambda_yface.extent(1)) == ny_ + 1,
+                  "ReynoldsSolver: bearing numbers do not match the grid");
+  const double invL = 1.0 / grid.length_m;
+  const Grid1D& gx = grid.x;
+  const Grid1D& gy = grid.y;
+  len_x_ = View2D("liftoff::Reynolds::len_x", nx_ + 1, ny_);
+  geo_x_ = View2D("liftoff::Reynolds::geo_x", nx_ + 1, ny_);
+  len_y_ = View2D("liftoff::Reynolds::len_y", nx_, ny_ + 1);
+  geo_y_ = View2D("liftoff::Reynolds::geo_y", nx_, ny_ + 1);
+  area_ = View2D("liftoff::Reynolds::area", nx_, ny_);
+  sold_ = View2D("liftoff::Reynolds::sold", nx_, ny_);
+  R_ = View2D("liftoff::Reynolds::R", nx_, ny_);
+  dP_ = View2D("liftoff::Reynolds::dP", nx_, ny_);
+  Ptrial_ = View2D("liftoff::Reynolds::Ptrial", nx_, ny_);
+  rows_ = View1D("liftoff::Reynolds::rows", ny_);
+  h_rows_ = HostView1D("liftoff::Reynolds::rows_host", ny_);
+  auto hlx = Kokkos::create_mirror_view(len_x_);
+  auto hgx = Kokkos::create_mirror_view(geo_x_);
+  auto hly = Kokkos::create_mirror_view(len_y_);
+  auto hgy = Kokkos::create_mirror_view(geo_y_);
+  auto har = Kokkos::create_mirror_view(area_);
+  for (int j = 0; j < ny_; ++j) {
+    const double dy = gy.cv_width(j) * invL;
+    for (int i = 0; i <= nx_; ++i) {
+      hlx(i, j) = dy;
+      hgx(i, j) = (i >= 1 && i < nx_) ? dy / ((gx.node_m[i] - gx.node_m[i - 1]) * invL) : 0.0;
+    }
+  }
+  for (int j = 0; j <= ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      const double dx = gx.cv_width(i) * invL;
+      hly(i, j) = dx;
+      hgy(i, j) = (j >= 1 && j < ny_) ? dx / ((gy.node_m[j] - gy.node_m[j - 1]) * invL) : 0.0;
+    }
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) har(i, j) = gx.cv_width(i) * gy.cv_width(j) * invL * invL;
+  Kokkos::deep_copy(len_x_, hlx);
+  Kokkos::deep_copy(geo_x_, hgx);
+  Kokkos::deep_copy(len_y_, hly);
+  Kokkos::deep_copy(geo_y_, hgy);
+  Kokkos::deep_copy(area_, har);
+  // The five-point system (allocated here, not through Stencil5::allocate, to keep this file
+  // independent of the multigrid's sources).
+  A_.nx = nx_;
+  A_.ny = ny_;
+  A_.aP = View2D("liftoff::Reynolds::aP", nx_, ny_);
+  A_.aE = View2D("liftoff::Reynolds::aE", nx_, ny_);
+  A_.aW = View2D("liftoff::Reynolds::aW", nx_, ny_);
+  A_.aN = View2D("liftoff::Reynolds::aN", nx_, ny_);
+  A_.aS = View2D("liftoff::Reynolds::aS", nx_, ny_);
+  A_.b = View2D("liftoff::Reynolds::b", nx_, ny_);
+  direct_.setup(nx_, ny_);
+}
+
+void ReynoldsSolver::check_spacing(ConstView2D h_cv, ConstView2D h_xface,
+                                   ConstView2D h_yface) const {
+  LIFTOFF_REQUIRE(static_cast<int>(h_cv.extent(0)) == nx_ && static_cast<int>(h_cv.extent(1)) == ny_ &&
+                      static_cast<int>(h_xface.extent(0)) == nx_ + 1 &&
+                      static_cast<int>(h_xface.extent(1)) == ny_ &&
+                      static_cast<int>(h_yface.extent(0)) == nx_ &&
+                      static_cast<int>(h_yface.extent(1)) == ny_ + 1,
+                  "ReynoldsSolver: spacing fields have the wrong shape");
+  struct Count {
+    ConstView2D h;
+    KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {
+      if (!(h(i, j) > 0.0) || !kmath::isfinite(h(i, j))) ++n;
+    }
+  };
+  const ConstView2D fields[3] = {h_cv, h_xface, h_yface};
+  const char* names[3] = {"h_cv", "h_xface", "h_yface"};
+  for (int f = 0; f < 3; ++f) {
+    const int ex = static_cast<int>(fields[f].extent(0)), ey = static_cast<int>(fields[f].extent(1));
+    int bad = 0;
+    Kokkos::parallel_reduce("liftoff::Reynolds::check_spacing", policy(ex, ey), Count{fields[f]}, bad);
+    if (bad == 0) continue;
+    auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), fields[f]);
+    for (int j = 0; j < ey; ++j)
+      for (int i = 0; i < ex; ++i)
+        if (!(h(i, j) > 0.0) || !std::isfinite(h(i, j))) {
+          std::ostringstream os;
+          os << "Reynolds solve: spacing " << names[f] << "(" << i << ", " << j << ") = " << h(i, j)
+             << " m is not positive (" << bad << " such entries): the slider touches or "
+             << "penetrates the disk there; the air-bearing solve needs h > 0";
+          throw Error(os.str());
+        }
+  }
+}
+
+void ReynoldsSolver::fail_at_bad_node(ConstView2D P, int iteration, const std::string& what) const {
+  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), P);
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i)
+      if (!(h(i, j) > 0.0) || !std::isfinite(h(i, j))) {
+        std::ostringstream os;
+        os.precision(6);
+        os << "Reynolds solve: " << what << ": P = " << h(i, j) << " at node (i, j) = (" << i << ", "
+           << j << "), x = " << grid_.x.node_m[i] << " m, y = " << grid_.y.node_m[j]
+           << " m, in nonlinear iteration " << iteration;
+        throw Error(os.str());
+      }
+  std::ostringstream os;
+  os << "Reynolds solve: " << what << " in nonlinear iteration " << iteration;
+  throw Error(os.str());
+}
+
+double ReynoldsSolver::residual_l2() const {
+  Kokkos::parallel_for("liftoff::Reynolds::residual_rows", RangePolicy(0, ny_),
+                       ReynoldsResidualRows{R_, rows_, nx_});
+  Kokkos::deep_copy(h_rows_, rows_);
+  double s = 0.0;
+  for (int j = 0; j < ny_; ++j) s += h_rows_(j);
+  return std::sqrt(s);
+}
+
+double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
+                                     ConstView2D P) {
+  check_spacing(h_cv, h_xface, h_yface);
+  ReynoldsAssemble f;
+  f.ff = ff_.device;
+  f.P = P;
+  f.h_cv = h_cv;
+  f.h_xf = h_xface;
+  f.h_yf = h_yface;
+  f.lam_x = bn_.lambda_xface;
+  f.lam_y = bn_.lambda_yface;
+  f.len_x = len_x_;
+  f.geo_x = geo_x_;
+  f.len_y = len_y_;
+  f.geo_y = geo_y_;
+  f.area = area_;
+  f.sold = sold_;
+  f.aP = A_.aP; f.aE = A_.aE; f.aW = A_.aW; f.aN = A_.aN; f.aS = A_.aS; f.b = A_.b;
+  f.R = R_;
+  f.inv_hm = 1.0 / hm_;
+  f.sq0 = 0.0;
+  f.nx = nx_;
+  f.ny = ny_;
+  f.scheme = scheme_code(opt_.scheme);
+  f.newton = false;
+  f.y_zero_flux = opt_.y_boundary == YBoundary::ZeroFlux;
+  f.assemble = false;
+  Kokkos::parallel_for("liftoff::Reynolds::residual", policy(nx_, ny_), f);
+  return residual_l2();
+}
+
+SolveStats ReynoldsSolver::solve_steady(ConstView2D h_cv, ConstView2D h_xface,
+                                        ConstView2D h_yface, View2D P) {
+  ProfileRegion region("liftoff::Reynolds::solve_steady");
+  return solve_impl(h_cv, h_xface, h_yface, 0.0, P);
+}
+
+SolveStats ReynoldsSolver::solve_transient(ConstView2D h_cv, ConstView2D h_xface,
+                                           ConstView2D h_yface, const TransientHistory& hist,
+                                           View2D P) {
+  ProfileRegion region("liftoff::Reynolds::solve_transient");
+  LIFTOFF_REQUIRE(hist.dt_s > 0.0 && std::isfinite(hist.dt_s),
+                  "ReynoldsSolver::solve_transient: dt must be > 0");
+  LIFTOFF_REQUIRE(hist.P_old.extent(0) == static_cast<size_t>(nx_) &&
+                      hist.h_old_cv.extent(0) == static_cast<size_t>(nx_),
+                  "ReynoldsSolver::solve_transient: history fields missing or mis-sized");
+  const double sig = bn_.sigma_t_s;
+  ReynoldsSqueezeHistory s;
+  s.P1 = hist.P_old;
+  s.h1 = hist.h_old_cv;
+  s.area = area_;
+  s.sold = sold_;
+  s.inv_hm = 1.0 / hm_;
+  double c0 = 1.0, c1 = 1.0, c2 = 0.0;
+  if (hist.scheme == TimeScheme::BDF2) {
+    LIFTOFF_REQUIRE(hist.dt_old_s > 0.0 && hist.P_old2.extent(0) == static_cast<size_t>(nx_) &&
+                        hist.h_old2_cv.extent(0) == static_cast<size_t>(nx_),
+                    "ReynoldsSolver::solve_transient: BDF2 needs dt_old and level n-1");
+    const double w = hist.dt_s / hist.dt_old_s;
+    c0 = (1.0 + 2.0 * w) / (1.0 + w);
+    c1 = 1.0 + w;
+    c2 = w * w / (1.0 + w);
+    s.P2 = hist.P_old2;
+    s.h2 = hist.h_old2_cv;
+    s.has2 = true;
+  } else {
+    s.P2 = hist.P_old;
+    s.h2 = hist.h_old_cv;
+  }
+  s.k1 = sig * c1 / hist.dt_s;
+  s.k2 = sig * c2 / hist.dt_s;
+  Kokkos::parallel_for("liftoff::Reynolds::squeeze_history", policy(nx_, ny_), s);
+  return solve_impl(h_cv, h_xface, h_yface, sig * c0 / hist.dt_s, P);
+}
+
+SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
+                                      double sq0, View2D P) {
+  Kokkos::Timer timer;
+  SolveStats st;
+  LIFTOFF_REQUIRE(static_cast<int>(P.extent(0)) == nx_ && static_cast<int>(P.extent(1)) == ny_,
+                  "ReynoldsSolver: P has the wrong shape");
+  check_spacing(h_cv, h_xface, h_yface);
+  {
+    int bad = 0;
+    Kokkos::parallel_reduce("liftoff::Reynolds::check_pressure", policy(nx_, ny_),
+                            ReynoldsBadCount{P}, bad);
+    if (bad > 0) fail_at_bad_node(P, 0, "non-positive or non-finite initial pressure");
+  }
+  ReynoldsAssemble f;
+  f.ff = ff_.device;
+  f.h_cv = h_cv;
+  f.h_xf = h_xface;
+  f.h_yf = h_yface;
+  f.lam_x = bn_.lambda_xface;
+  f.lam_y = bn_.lambda_yface;
+  f.len_x = len_x_;
+  f.geo_x = geo_x_;
+  f.len_y = len_y_;
+  f.geo_y = geo_y_;
+  f.area = area_;
+  f.sold = sold_;
+  f.aP = A_.aP; f.aE = A_.aE; f.aW = A_.aW; f.aN = A_.aN; f.aS = A_.aS; f.b = A_.b;
+  f.R = R_;
+  f.inv_hm = 1.0 / hm_;
+  f.sq0 = sq0;
+  f.nx = nx_;
+  f.ny = ny_;
+  f.scheme = scheme_code(opt_.scheme);
+  f.newton = opt_.method == NonlinearMethod::Newton;
+  f.y_zero_flux = opt_.y_boundary == YBoundary::ZeroFlux;
+  const MDPolicy2D pol = policy(nx_, ny_);
+  const View2D dP = dP_, Pt = Ptrial_;
+
+  auto residual_at = [&](ConstView2D Pv, bool assemble) {
+    ReynoldsAssemble g = f;
+    g.P = Pv;
+    g.assemble = assemble;
+    Kokkos::parallel_for(assemble ? "liftoff::Reynolds::assemble" : "liftoff::Reynolds::residual",
+                         pol, g);
+    return residual_l2();
+  };
+
+  double r = residual_at(P, true);
+  const double r0 = r;
+  st.residual_history.push_back(r);
+  int failed_searches = 0;
+  for (int it = 1; it <= opt_.max_iterations; ++it) {
+    if (!std::isfinite(r)) fail_at_bad_node(P, it - 1, "non-finite residual");
+    if (r > opt_.divergence_factor * r0 && r0 > 0.0) {
+      std::ostringstream os;
+      os << "Reynolds solve diverged: residual " << r << " > " << opt_.divergence_factor
+         << " x initial residual " << r0 << " at nonlinear iteration " << it - 1;
+      throw Error(os.str());
+    }
+    // linear solve for the step
+    Kokkos::deep_copy(dP, 0.0);
+    const LinearSolveReport lr = linear_ ? linear_(A_, dP) : direct_.solve(A_, dP);
+    st.linear_cycles += lr.cycles;
+    st.linear_seconds += lr.seconds;
+    st.iterations = it;
+    double alpha = 1.0;
+    Kokkos::parallel_reduce("liftoff::Reynolds::positivity_step", pol,
+                            ReynoldsPositivityStep{P, dP, 1.0 - opt_.max_pressure_drop},
+                            Kokkos::Min<double>(alpha));
+    if (alpha < 0.0) fail_at_bad_node(dP, it, "linear solve returned a non-finite update");
+    alpha = std::fmin(alpha, 1.0);
+    double pmax = 0.0;
+    Kokkos::parallel_reduce("liftoff::Reynolds::pmax", pol, ReynoldsResidualMax{P},
+                            Kokkos::Max<double>(pmax));
+    // backtracking line search on the residual 2-norm (Armijo on 1/2 |R|^2, for which the
+    // Newton step is a descent direction; the norm is summed deterministically)
+    double rt = 0.0, dmax = 0.0;
+    bool accepted = false, small = false;
+    for (int k = 0; k <= opt_.max_backtracks; ++k) {
+      dmax = 0.0;
+      Kokkos::parallel_reduce("liftoff::Reynolds::update", pol, ReynoldsUpdate{P, dP, Pt, alpha},
+                              Kokkos::Max<double>(dmax));
+      small = alpha == 1.0 && dmax <= opt_.tolerance * pmax;
+      rt = residual_at(Pt, false);
+      if (small || rt <= (1.0 - 1e-4 * alpha) * r || !(r > 0.0)) {
+        accepted = true;
+        break;
+      }
+      if (k < opt_.max_backtracks) {
+        alpha *= 0.5;
+        ++st.backtracks;
+      }
+    }
+    failed_searches = accepted ? 0 : failed_searches + 1;
+    if (failed_searches >= 3) {
+      std::ostringstream os;
+      os << "Reynolds solve stagnated: no residual decrease along the step for 3 iterations "
+         << "(residual " << r << ", step " << dmax / pmax << ") at nonlinear iteration " << it;
+      throw Error(os.str());
+    }
+    Kokkos::deep_copy(P, Pt);
+    st.update_history.push_back(dmax / pmax);
+    {
+      int bad = 0;
+      Kokkos::parallel_reduce("liftoff::Reynolds::check_pressure", pol, ReynoldsBadCount{P}, bad);
+      if (bad > 0) fail_at_bad_node(P, it, "non-positive or non-finite pressure");
+    }
+    if (small) {
+      st.converged = true;
+      r = rt;
+      st.residual_history.push_back(r);
+      break;
+    }
+    r = residual_at(P, true);
+    st.residual_history.push_back(r);
+  }
+  st.final_residual = r;
+  Kokkos::fence();
+  st.seconds = timer.seconds();
+  if (!st.converged && opt_.throw_on_nonconvergence) {
+    std::ostringstream os;
+    os << "Reynolds solve did not converge in " << opt_.max_iterations
+       << " nonlinear iterations (residual " << r << ", last step "
+       << (st.update_history.empty() ? 0.0 : st.update_history.back()) << ")";
+    throw Error(os.str());
+  }
+  return st;
+}
+
+// ------------------------------------------------------------------ air forces
+
+void AirForceReducer::setup(const Grid& grid, double ambient_pressure_Pa) {
+  nx_ = grid.nx();
+  ny_ = grid.ny();
+  pa_ = ambient_pressure_Pa;
+  x_ = View1D("liftoff::AirForces::x", nx_);
+  wx_ = View1D("liftoff::AirForces::wx", nx_);
+  y_ = View1D("liftoff::AirForces::y", ny_);
+  wy_ = View1D("liftoff::AirForces::wy", ny_);
+  auto hx = Kokkos::create_mirror_view(x_);
+  auto hwx = Kokkos::create_mirror_view(wx_);
+  auto hy = Kokkos::create_mirror_view(y_);
+  auto hwy = Kokkos::create_mirror_view(wy_);
+  for (int i = 0; i < nx_; ++i) {
+    hx(i) = grid.x.cv_centre(i);
+    hwx(i) = grid.x.cv_width(i);
+  }
+  for (int j = 0; j < ny_; ++j) {
+    hy(j) = grid.y.cv_centre(j);
+    hwy(j) = grid.y.cv_width(j);
+  }
+  Kokkos::deep_copy(x_, hx);
+  Kokkos::deep_copy(wx_, hwx);
+  Kokkos::deep_copy(y_, hy);
+  Kokkos::deep_copy(wy_, hwy);
+  rows_ = View2D("liftoff::AirForces::rows", ny_, kAfColumns);
+  h_rows_ = HostView2D("liftoff::AirForces::rows_host", ny_, kAfColumns);
+}
+
+AirForces AirForceReducer::reduce(ConstView2D P, double x_g_m, double y_g_m) const {
+  LIFTOFF_REQUIRE(static_cast<int>(P.extent(0)) == nx_ && static_cast<int>(P.extent(1)) == ny_,
+                  "AirForceReducer: P has the wrong shape (call setup with the same grid)");
+  AirForceRows k{P, x_, y_, wx_, wy_, rows_, pa_, nx_};
+  Kokkos::parallel_for("liftoff::AirForces::rows", RangePolicy(0, ny_), k);
+  Kokkos::deep_copy(h_rows_, rows_);
+  double s[kAfColumns] = {0, 0, 0, 0, 0};
+  for (int j = 0; j < ny_; ++j)
+    for (int c = 0; c < kAfColumns; ++c) s[c] += h_rows_(j, c);
+  AirForces a;
+  a.force_N = s[kAfForce];
+  a.positive_force_N = s[kAfPositive];
+  a.negative_force_N = s[kAfNegative];
+  a.first_moment_x_Nm = s[kAfFirstX];
+  a.first_moment_y_Nm = s[kAfFirstY];
+  a.pitch_moment_Nm = x_g_m * a.force_N - a.first_moment_x_Nm;
+  a.roll_moment_Nm = y_g_m * a.force_N - a.first_moment_y_Nm;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  a.centre_x_m = a.force_N != 0.0 ? a.first_moment_x_Nm / a.force_N : nan;
+  a.centre_y_m = a.force_N != 0.0 ? a.first_moment_y_Nm / a.force_N : nan;
+  return a;
+}
+
+AirForces reduce_air_forces(const Grid& grid, double ambient_pressure_Pa, ConstView2D P,
+                            double x_g_m, double y_g_m) {
+  AirForceReducer r;
+  r.setup(grid, ambient_pressure_Pa);
+  return r.reduce(P, x_g_m, y_g_m);
+}
+
+}  // namespace liftoff

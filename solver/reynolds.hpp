@@ -1,0 +1,153 @@
+#pragma once
+// Steady and transient solution of the nondimensional generalized Reynolds equation
+// (docs/reynolds.md): Patankar control volumes (kernels/reynolds_stencil.hpp), Newton (default)
+// or Picard iteration with positivity-preserving damped steps and a residual line search,
+// each linearised system solved by a pluggable linear solver (default: Eigen SparseLU; the
+// multigrid plugs in through set_linear_solver).
+//
+// setup() allocates every View; solve_*() allocate nothing (except inside the direct solver's
+// factorisation, see solver/direct_solver.hpp).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "solver/bearing.hpp"
+#include "solver/case.hpp"
+#include "solver/direct_solver.hpp"
+#include "solver/flow_factor.hpp"
+#include "solver/grid.hpp"
+#include "solver/stencil.hpp"
+
+namespace liftoff {
+
+enum class NonlinearMethod { Newton, Picard };
+enum class TimeScheme { ImplicitEuler, BDF2 };
+/// Boundary condition on the y = 0 and y = W edges: ambient pressure (the physical slider), or
+/// zero flux (dP/dY = 0: with y-uniform data this is the infinitely wide slider, a genuine 1-D
+/// mode of the same 2-D discretisation).
+enum class YBoundary { Ambient, ZeroFlux };
+
+struct ReynoldsOptions {
+  DiffScheme scheme = DiffScheme::PowerLaw;
+  NonlinearMethod method = NonlinearMethod::Newton;
+  YBoundary y_boundary = YBoundary::Ambient;
+  /// Converged when a full (undamped) step changes P by at most tolerance * max(P).
+  double tolerance = 1e-10;
+  int max_iterations = 200;
+  /// Positivity: a step may lower any pressure by at most this fraction of its value.
+  double max_pressure_drop = 0.5;
+  int max_backtracks = 12;
+  /// Divergence: residual above this multiple of the initial residual.
+  double divergence_factor = 1e12;
+  bool throw_on_nonconvergence = true;
+};
+
+struct SolveStats {
+  int iterations = 0;        ///< nonlinear iterations (linear solves)
+  int linear_cycles = 0;     ///< total multigrid cycles (direct: 1 per solve)
+  int backtracks = 0;        ///< line-search halvings in all
+  /// 2-norm of the nondimensional residual (flux units) per iterate; deterministic (row sums
+  /// added in a fixed order), so the same for any number of threads.
+  std::vector<double> residual_history;
+  std::vector<double> update_history;    ///< max |dP| / max P of each accepted step
+  double final_residual = 0.0;
+  double seconds = 0.0;
+  double linear_seconds = 0.0;
+  bool converged = false;
+};
+
+/// Previous time levels for solve_transient (spacings in metres on the CVs).
+struct TransientHistory {
+  TimeScheme scheme = TimeScheme::ImplicitEuler;
+  double dt_s = 0.0;
+  ConstView2D P_old, h_old_cv;    ///< level n
+  double dt_old_s = 0.0;          ///< BDF2 only: t_n - t_{n-1}
+  ConstView2D P_old2, h_old2_cv;  ///< BDF2 only: level n-1
+};
+
+using LinearSolverFn = std::function<LinearSolveReport(const Stencil5&, View2D)>;
+
+class ReynoldsSolver {
+ public:
+  /// From the case: air (viscosity, ambient pressure, mean free path, slip model), the
+  /// normalisation height case.reference_height_m, numerics.scheme, the operating point.
+  void setup(const Grid& grid, const Case& c, const OperatingPoint& op, ReynoldsOptions opt = {});
+  /// Low-level setup with explicit flow factor and bearing numbers (tests, 1-D verification).
+  void setup(const Grid& grid, FlowFactor ff, BearingNumbers bn, double reference_height_m,
+             ReynoldsOptions opt = {});
+
+  /// Replaces the linear solver (e.g. the multigrid). The function must solve the Stencil5
+  /// for the delta (x = 0 on entry) and return what it did.
+  void set_linear_solver(LinearSolverFn fn) { linear_ = std::move(fn); }
+
+  /// Steady solve. Spacings in metres: h_cv (nx, ny), h_xface (nx+1, ny), h_yface (nx, ny+1).
+  /// P (nx, ny) is the initial guess on entry (P = 1 everywhere is fine) and the solution on
+  /// exit. Throws liftoff::Error naming node, position and iteration on a non-positive or
+  /// non-finite pressure or spacing, on divergence, or (by default) on non-convergence.
+  SolveStats solve_steady(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, View2D P);
+  /// One implicit time step (Euler or BDF2) of sigma dT(PH) with the new spacings.
+  SolveStats solve_transient(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
+                             const TransientHistory& hist, View2D P);
+
+  /// Nondimensional residual R(P) at P (2-norm over all nodes, as residual_history), steady.
+  double residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, ConstView2D P);
+
+  /// The last linearised system (delta form) handed to the linear solver.
+  const Stencil5& last_system() const { return A_; }
+  const ReynoldsOptions& options() const { return opt_; }
+  const Grid& grid() const { return grid_; }
+  const FlowFactor& flow_factor() const { return ff_; }
+  const BearingNumbers& bearing_numbers() const { return bn_; }
+  double reference_height_m() const { return hm_; }
+
+ private:
+  SolveStats solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, double sq0,
+                        View2D P);
+  void check_spacing(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface) const;
+  [[noreturn]] void fail_at_bad_node(ConstView2D P, int iteration, const std::string& what) const;
+
+  Grid grid_;
+  ReynoldsOptions opt_;
+  FlowFactor ff_;
+  BearingNumbers bn_;
+  double hm_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  double residual_l2() const;  ///< 2-norm of R_ (deterministic)
+
+  View2D len_x_, geo_x_, len_y_, geo_y_, area_, sold_, R_, dP_, Ptrial_;
+  View1D rows_;
+  HostView1D h_rows_;
+  Stencil5 A_;
+  DirectSolver direct_;
+  LinearSolverFn linear_;
+};
+
+/// Air-bearing force (N), positive and negative parts, moments (N m) about (x_g, y_g) with the
+/// convention of the paper's eq. 3: M_pitch = ∫(p - p_a)(x_g - x) dA, M_roll = ∫(p - p_a)(y_g - y) dA,
+/// and the centre of pressure (m; NaN when the force is zero).
+struct AirForces {
+  double force_N = 0.0, positive_force_N = 0.0, negative_force_N = 0.0;
+  double pitch_moment_Nm = 0.0, roll_moment_Nm = 0.0;
+  double centre_x_m = 0.0, centre_y_m = 0.0;
+  double first_moment_x_Nm = 0.0, first_moment_y_Nm = 0.0;  ///< ∫(p - p_a) x dA, ∫(p - p_a) y dA
+};
+
+/// Reduction kernel with per-row partials (deterministic for any thread count).
+class AirForceReducer {
+ public:
+  void setup(const Grid& grid, double ambient_pressure_Pa);  ///< allocates
+  AirForces reduce(ConstView2D P, double x_g_m, double y_g_m) const;
+
+ private:
+  View1D x_, y_, wx_, wy_;
+  View2D rows_;
+  HostView2D h_rows_;
+  double pa_ = 101325.0;
+  int nx_ = 0, ny_ = 0;
+};
+
+/// Convenience (allocates): forces of P on a grid.
+AirForces reduce_air_forces(const Grid& grid, double ambient_pressure_Pa, ConstView2D P,
+                            double x_g_m, double y_g_m);
+
+}  // namespace liftoff
