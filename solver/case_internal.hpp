@@ -49,7 +49,8 @@ void check_grid_memory_at(const std::string& file, int line, const std::string& 
 /// Parses a decimal number (TOML or Fortran syntax: sign, digits, '.', exponent letter e/E/d/D/q/Q,
 /// TOML underscores are ignored) and returns its value times 10^shift with one rounding.
 /// False when `token` is not a finite decimal number.
-bool parse_decimal_scaled(std::string_view token, int shift, double& out);
+/// `overflow` (optional) is set when the text is a number whose value is beyond a double.
+bool parse_decimal_scaled(std::string_view token, int shift, double& out, bool* overflow = nullptr);
 
 /// The shortest decimal text t with parse_decimal_scaled(t, shift) == x (x finite), written as a
 /// TOML float ("0.85", "1.25e-7", "-0.0").

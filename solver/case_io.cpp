@@ -41,7 +41,8 @@ void FieldOrigins::erase_prefix(const std::string& prefix) {
     it = map_.erase(it);
 }
 
-bool parse_decimal_scaled(std::string_view token, int shift, double& out) {
+bool parse_decimal_scaled(std::string_view token, int shift, double& out, bool* overflow) {
+  if (overflow) *overflow = false;
   std::string mant;
   mant.reserve(token.size());
   size_t i = 0;
@@ -87,7 +88,10 @@ bool parse_decimal_scaled(std::string_view token, int shift, double& out) {
   char* end = nullptr;
   double v = std::strtod(text.c_str(), &end);
   if (end != text.c_str() + text.size()) return false;
-  if (!std::isfinite(v)) return false;
+  if (!std::isfinite(v)) {
+    if (overflow) *overflow = true;
+    return false;
+  }
   out = v;
   return true;
 }

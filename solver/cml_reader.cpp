@@ -133,7 +133,9 @@ class Records {
 
   double number(const Token& t, const std::string& field, int shift = 0) const {
     double v = 0.0;
-    if (!detail::parse_decimal_scaled(t.text, shift, v)) {
+    bool overflow = false;
+    if (!detail::parse_decimal_scaled(t.text, shift, v, &overflow)) {
+      if (overflow) fail(t.line, field, "number out of range: '" + detail::latin1_to_utf8(t.text) + "'");
       std::string lower = t.text;
       for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       bool special = lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos;

@@ -151,7 +151,7 @@ void cml_nan_inf() {
                      {"run.dat", line_of(run, "Infinity"), "rpm 1", "not a finite number: 'Infinity'"});
   const std::string run2 = replace_first(o.run, "1.0000E-007    6.0000E+000", "1.0000E+999    6.0000E+000");
   expect_input_error([&] { parse_cml(run2, "run.dat", o.rail, "rail.dat"); },
-                     {"run.dat", line_of(run2, "1.0000E+999"), "akmax", "not a number"});
+                     {"run.dat", line_of(run2, "1.0000E+999"), "akmax", "number out of range: '1.0000E+999'"});
 }
 
 void cml_out_of_range() {

@@ -309,7 +309,7 @@ std::string latin1_headers(const std::string& s, bool run) {
                          l.find("e-") == std::string::npos && l.find("e+") == std::string::npos)
                       : k <= 2;
     if (l.find("dditional") != std::string::npos) optional_section = true;
-    out += l + (header ? std::string(" \xB5m \xE9t\xE9 \xB0C \xB1") : std::string()) + "\n";
+    out += l + (header ? std::string(" \xB5m \xE9t\xE9 \xB0" "C \xB1") : std::string()) + "\n";
   }
   return out;
 }
