@@ -132,7 +132,6 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
     if (p.plane || r.edge_wall.empty() || !(r.depth_m < s.base_recess_m)) continue;
     const double orient = area2 >= 0.0 ? 1.0 : -1.0;  // +1 counter-clockwise
     std::vector<int> edge_index(nv, -1);               // wall_edges_ index of each flagged edge
-    const size_t first = wall_edges_.size();
     for (int v = 0; v < nv; ++v) {
       if (r.edge_wall[v] == 0) continue;
       const Vec2& a = r.vertices_m[v];
@@ -190,7 +189,6 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
         e.round_start = turn > 0.0;
       }
     }
-    (void)first;
   }
 }
 

@@ -54,6 +54,7 @@ liftoff_add_test(test_contact_table SOURCES kernels/test_contact_table.cpp)
 liftoff_add_test(test_contact_forces SOURCES kernels/test_contact_forces.cpp)
 liftoff_add_test(test_flow_factor SOURCES solver/test_flow_factor.cpp)
 liftoff_add_test(test_reynolds_1d SOURCES solver/test_reynolds_1d.cpp)
+liftoff_add_test(test_reynolds_2d SOURCES solver/test_reynolds_2d.cpp)
 liftoff_add_test(test_grid SOURCES solver/test_grid.cpp)
 liftoff_add_test(test_geometry SOURCES solver/test_geometry.cpp)
 liftoff_add_test(test_png SOURCES render/test_png.cpp)
@@ -74,6 +75,19 @@ liftoff_add_cli_test(cli_geometry_resized
   ARGS geometry ${PROJECT_SOURCE_DIR}/examples/own-taper-flat.toml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_geometry_resized
        --nx 65 --ny 49 --subsamples 2
   PASS_REGEX "grid +: 65 x 49 nodes; x uniform.*2x2 samples")
+# The rasterisation does not depend on the thread count: 1 and 3 threads give identical files.
+foreach(_t 1 3)
+  liftoff_add_cli_test(cli_geometry_threads_${_t}
+    ARGS geometry ${PROJECT_SOURCE_DIR}/examples/own-taper-flat.toml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_geometry_t${_t}
+    PASS_REGEX "wrote .*geometry\\.vtr")
+  set_tests_properties(cli_geometry_threads_${_t} PROPERTIES
+    ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=${_t}" FIXTURES_SETUP geometry_t${_t})
+endforeach()
+add_test(NAME cli_geometry_thread_independent
+  COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/cli_geometry_t1/geometry.vtr
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_geometry_t3/geometry.vtr)
+set_tests_properties(cli_geometry_thread_independent PROPERTIES LABELS cli
+  FIXTURES_REQUIRED "geometry_t1;geometry_t3")
 liftoff_add_cli_test(cli_geometry_missing_case
   ARGS geometry ${CMAKE_CURRENT_BINARY_DIR}/no-such-case.toml PASS_REGEX "input error: .*no-such-case\\.toml")
 if(EXISTS "${LIFTOFF_SHARED_DIR}/reference/cml-samples/pico/run.dat")
