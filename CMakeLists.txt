@@ -45,6 +45,16 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/liftoff_
 add_subdirectory(kernels)
 add_subdirectory(solver)
 
+# Host-only sources (they include no Kokkos header): with a CUDA
+# Kokkos they are compiled by the host compiler through nvcc_wrapper --host-only, since some
+# Debian headers (toml++) do not compile under nvcc.
+set(LIFTOFF_HOST_ONLY_SOURCES
+  error.cpp air.cpp case_io.cpp case_toml.cpp case_validate.cpp cml_reader.cpp)
+list(TRANSFORM LIFTOFF_HOST_ONLY_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/solver/)
+if("CUDA" IN_LIST Kokkos_DEVICES AND CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+  set_source_files_properties(${LIFTOFF_HOST_ONLY_SOURCES} PROPERTIES COMPILE_OPTIONS "--host-only")
+endif()
+
 # optional renderer
 set(LIFTOFF_HAVE_RENDER OFF)
 if(NOT LIFTOFF_ENABLE_RENDER STREQUAL "OFF")

@@ -19,8 +19,10 @@ using ConstView1D = Kokkos::View<const double*, MemSpace>;
 using ConstView2D = Kokkos::View<const double**, MemSpace>;
 /// Read-only table (lookup tables for flow factors and contact integrals).
 using TableView = Kokkos::View<const double*, MemSpace, Kokkos::MemoryTraits<Kokkos::RandomAccess>>;
-using HostView1D = Kokkos::View<double*, HostSpace>;
-using HostView2D = Kokkos::View<double**, HostSpace>;
+// Host mirrors share the device Views' layout (LayoutLeft on CUDA, LayoutRight on host
+// backends), so deep_copy between them is always legal.
+using HostView1D = View1D::HostMirror;
+using HostView2D = View2D::HostMirror;
 
 using RangePolicy = Kokkos::RangePolicy<ExecSpace>;
 using MDPolicy2D = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>>;
