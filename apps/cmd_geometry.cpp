@@ -68,11 +68,14 @@ render::ImageRGB8 depth_map(const Slider& s, const Clearance& c, const std::stri
   map.reversed = true;
   map.log_floor = 10e-9;
   const int x0 = margin, y0 = margin;
-  render::draw_field(img, x0, y0, map_w, map_h, c.grid.x.node_m, c.grid.y.node_m,
-                     [&](int i, int j) { return c.h_recess_cv(i, j); }, map);
+  render::draw_field(
+      img, x0, y0, map_w, map_h, c.grid.x.node_m, c.grid.y.node_m,
+      [&](int i, int j) { return c.h_recess_cv(i, j); }, map);
   // Rail outlines.
   const render::RGB white{255, 255, 255}, black{0, 0, 0};
-  auto px = [&](double x) { return x0 + static_cast<int>(std::lround(x / s.length_m * (map_w - 1))); };
+  auto px = [&](double x) {
+    return x0 + static_cast<int>(std::lround(x / s.length_m * (map_w - 1)));
+  };
   auto py = [&](double y) {
     return y0 + map_h - 1 - static_cast<int>(std::lround(y / s.width_m * (map_h - 1)));
   };
@@ -126,7 +129,8 @@ int run_geometry(const GeometryOptions& opt) {
     throw with_file(e);
   }
   Kokkos::fence();
-  const double t_raster = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double t_raster =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int nx = grid.nx(), ny = grid.ny();
   View2D h_cv("liftoff::geometry::h_cv", nx, ny), h_xf("liftoff::geometry::h_xface", nx + 1, ny),
       h_yf("liftoff::geometry::h_yface", nx, ny + 1);
@@ -138,8 +142,9 @@ int run_geometry(const GeometryOptions& opt) {
   const double nmf = 1e9, umf = 1e6, mmf = 1e3;
   os << "liftoff geometry: " << (c.name.empty() ? std::string("case") : c.name) << " ("
      << c.source_file << ")\n";
-  os << "  slider          : " << fmt("%.4g", s.length_m * mmf) << " x " << fmt("%.4g", s.width_m * mmf)
-     << " x " << fmt("%.4g", s.thickness_m * mmf) << " mm (length x width x thickness)\n";
+  os << "  slider          : " << fmt("%.4g", s.length_m * mmf) << " x "
+     << fmt("%.4g", s.width_m * mmf) << " x " << fmt("%.4g", s.thickness_m * mmf)
+     << " mm (length x width x thickness)\n";
   int planes = 0;
   for (const Rail& r : s.rails) planes += r.type == RailType::Plane;
   os << "  rails           : " << s.rails.size() << " (" << s.rails.size() - planes << " step, "
@@ -154,11 +159,12 @@ int run_geometry(const GeometryOptions& opt) {
                   l.base ? " + base" : "", l.plane ? " (plane rail, mean depth)" : "");
     os << line;
   }
-  os << "  crown/camber/twist: " << fmt("%.2f", s.crown_m * nmf) << " / " << fmt("%.2f", s.camber_m * nmf)
-     << " / " << fmt("%.2f", s.twist_m * nmf) << " nm\n";
+  os << "  crown/camber/twist: " << fmt("%.2f", s.crown_m * nmf) << " / "
+     << fmt("%.2f", s.camber_m * nmf) << " / " << fmt("%.2f", s.twist_m * nmf) << " nm\n";
   if (s.taper_length_m > 0 && s.taper_angle_rad != 0)
     os << "  taper           : length " << fmt("%.1f", s.taper_length_m * umf) << " um, angle "
-       << fmt("%.3g", s.taper_angle_rad * 1e3) << " mrad (" << fmt("%.1f", s.taper_angle_rad * s.taper_length_m * nmf)
+       << fmt("%.3g", s.taper_angle_rad * 1e3) << " mrad ("
+       << fmt("%.1f", s.taper_angle_rad * s.taper_length_m * nmf)
        << " nm deep at the leading edge)\n";
   else
     os << "  taper           : none\n";
@@ -196,7 +202,8 @@ int run_geometry(const GeometryOptions& opt) {
      << " urad; least CV-mean spacing " << fmt("%.2f", spacing(imin, jmin) * nmf) << " nm at ("
      << fmt("%.4f", grid.x.node_m[imin] * mmf) << ", " << fmt("%.4f", grid.y.node_m[jmin] * mmf)
      << ") mm\n";
-  os << "  rasterised in " << fmt("%.3f", t_raster) << " s (" << execution_space_description() << ")\n";
+  os << "  rasterised in " << fmt("%.3f", t_raster) << " s (" << execution_space_description()
+     << ")\n";
 
   // ---- files
   const std::string dir = opt.output_dir.empty() ? c.outputs.directory : opt.output_dir;
@@ -205,8 +212,9 @@ int run_geometry(const GeometryOptions& opt) {
   if (ec) throw Error("cannot create output folder '" + dir + "': " + ec.message());
   const std::string png = (std::filesystem::path(dir) / "geometry.png").string();
   const std::string vtr = (std::filesystem::path(dir) / "geometry.vtr").string();
-  render::write_png(png, depth_map(s, cl, (c.name.empty() ? std::string("slider") : c.name) +
-                                             ": recess (control-volume means)"));
+  render::write_png(png, depth_map(s, cl,
+                                   (c.name.empty() ? std::string("slider") : c.name) +
+                                       ": recess (control-volume means)"));
   HostView2D spacing_h("spacing_m", nx, ny);
   Kokkos::deep_copy(spacing_h, spacing);
   write_vtr(vtr, grid, {{"recess_m", cl.h_recess_cv}, {"spacing_m", spacing_h}});
@@ -222,7 +230,8 @@ Command add_geometry(CLI::App& app) {
       "geometry", "Rasterise the slider geometry: summary, depth map PNG and VTK file");
   sub->add_option("case", opt->input, "case file (.toml, or a CML run.dat with rail.dat beside it)")
       ->required();
-  sub->add_option("-o,--output", opt->output_dir, "output folder (default: the case's output folder)");
+  sub->add_option("-o,--output", opt->output_dir,
+                  "output folder (default: the case's output folder)");
   sub->add_option("--nx", opt->nx, "grid nodes along x (replaces the case's grid, uniform)")
       ->check(CLI::Range(3, 1 << 16));
   sub->add_option("--ny", opt->ny, "grid nodes along y (replaces the case's grid, uniform)")

@@ -69,11 +69,16 @@ int main(int argc, char** argv) {
   bool baseline = true;
   std::string rail = std::string(LIFTOFF_SHARED_DIR) + "/reference/cml-samples/pico/rail.dat";
   for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--full")) n = 1025;
-    else if (!std::strcmp(argv[a], "--n") && a + 1 < argc) n = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--subsamples") && a + 1 < argc) s = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--rail") && a + 1 < argc) rail = argv[++a];
-    else if (!std::strcmp(argv[a], "--no-baseline")) baseline = false;
+    if (!std::strcmp(argv[a], "--full"))
+      n = 1025;
+    else if (!std::strcmp(argv[a], "--n") && a + 1 < argc)
+      n = std::atoi(argv[++a]);
+    else if (!std::strcmp(argv[a], "--subsamples") && a + 1 < argc)
+      s = std::atoi(argv[++a]);
+    else if (!std::strcmp(argv[a], "--rail") && a + 1 < argc)
+      rail = argv[++a];
+    else if (!std::strcmp(argv[a], "--no-baseline"))
+      baseline = false;
   }
   if (!std::filesystem::exists(rail)) {
     std::printf("perf_geometry: %s not found: skipped\n", rail.c_str());
@@ -112,42 +117,44 @@ int main(int argc, char** argv) {
     long pts_prepared = 0, pts_raw = 0;
     double sum_prepared = 0.0, sum_raw = 0.0;
     if (!baseline) {
-      std::printf("perf_geometry: pico %d x %d, %d x %d subsamples, %s: build_clearance %.4f s "
-                  "wall, %.4f s CPU (%.4f s per thread), %.3e cells/s\n",
-                  n, n, s, s, liftoff::execution_space_description().c_str(), t_scan, cpu_scan,
-                  cpu_scan / threads, cells / t_scan);
+      std::printf(
+          "perf_geometry: pico %d x %d, %d x %d subsamples, %s: build_clearance %.4f s "
+          "wall, %.4f s CPU (%.4f s per thread), %.3e cells/s\n",
+          n, n, s, s, liftoff::execution_space_description().c_str(), t_scan, cpu_scan,
+          cpu_scan / threads, cells / t_scan);
     } else {
-    const double t_prepared = brute_force_rows(
-        g, s, stride_prepared, [&](double x, double y) { return shape.recess(x, y); },
-        pts_prepared, sum_prepared);
-    // recess_at validates and prepares the slider at every call: far fewer rows.
-    const int s_raw = 1;
-    const double t_raw = brute_force_rows(
-        g, s_raw, stride_raw, [&](double x, double y) { return liftoff::recess_at(slider, x, y); },
-        pts_raw, sum_raw);
-    const double est_prepared = t_prepared / pts_prepared * samples;
-    const double est_raw = t_raw / pts_raw * samples;
+      const double t_prepared = brute_force_rows(
+          g, s, stride_prepared, [&](double x, double y) { return shape.recess(x, y); },
+          pts_prepared, sum_prepared);
+      // recess_at validates and prepares the slider at every call: far fewer rows.
+      const int s_raw = 1;
+      const double t_raw = brute_force_rows(
+          g, s_raw, stride_raw,
+          [&](double x, double y) { return liftoff::recess_at(slider, x, y); }, pts_raw, sum_raw);
+      const double est_prepared = t_prepared / pts_prepared * samples;
+      const double est_raw = t_raw / pts_raw * samples;
 
-    std::printf("perf_geometry: CML pico sample (%zu rails), %d x %d nodes, %d x %d subsamples, %s\n",
-                slider.rails.size(), n, n, s, s, liftoff::execution_space_description().c_str());
-    std::printf("  %-44s %10s %12s %12s %9s\n", "method", "time (s)", "cells/s", "samples/s",
-                "speed-up");
-    auto row = [&](const char* name, double t, const char* note) {
-      std::printf("  %-44s %10.4f %12.3e %12.3e %8.1fx %s\n", name, t, cells / t, samples / t,
-                  t / t_scan, note);
-    };
-    char note0[96];
-    std::snprintf(note0, sizeof note0, "(CPU %.4f s = %.4f s per thread)", cpu_scan,
-                  cpu_scan / threads);
-    row("build_clearance (scanline rows)", t_scan, note0);
-    char note1[96], note2[96];
-    std::snprintf(note1, sizeof note1, "(est. from %ld points)", pts_prepared);
-    std::snprintf(note2, sizeof note2, "(est. from %ld points)", pts_raw);
-    row("brute force: SliderShape::recess per sample", est_prepared, note1);
-    row("brute force: recess_at per sample", est_raw, note2);
-    std::printf("  (speed-up column: time / build_clearance time; %ld samples per build)\n",
-                samples);
-    if (!(sum_prepared == sum_prepared) || !(sum_raw == sum_raw)) rc = 1;
+      std::printf(
+          "perf_geometry: CML pico sample (%zu rails), %d x %d nodes, %d x %d subsamples, %s\n",
+          slider.rails.size(), n, n, s, s, liftoff::execution_space_description().c_str());
+      std::printf("  %-44s %10s %12s %12s %9s\n", "method", "time (s)", "cells/s", "samples/s",
+                  "speed-up");
+      auto row = [&](const char* name, double t, const char* note) {
+        std::printf("  %-44s %10.4f %12.3e %12.3e %8.1fx %s\n", name, t, cells / t, samples / t,
+                    t / t_scan, note);
+      };
+      char note0[96];
+      std::snprintf(note0, sizeof note0, "(CPU %.4f s = %.4f s per thread)", cpu_scan,
+                    cpu_scan / threads);
+      row("build_clearance (scanline rows)", t_scan, note0);
+      char note1[96], note2[96];
+      std::snprintf(note1, sizeof note1, "(est. from %ld points)", pts_prepared);
+      std::snprintf(note2, sizeof note2, "(est. from %ld points)", pts_raw);
+      row("brute force: SliderShape::recess per sample", est_prepared, note1);
+      row("brute force: recess_at per sample", est_raw, note2);
+      std::printf("  (speed-up column: time / build_clearance time; %ld samples per build)\n",
+                  samples);
+      if (!(sum_prepared == sum_prepared) || !(sum_raw == sum_raw)) rc = 1;
     }
   }
   Kokkos::finalize();

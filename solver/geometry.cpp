@@ -49,11 +49,12 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
     throw InputError(file, 0, "slider length", "must be positive, got " + num(s.length_m));
   if (!(s.width_m > 0.0) || !std::isfinite(s.width_m))
     throw InputError(file, 0, "slider width", "must be positive, got " + num(s.width_m));
-  for (double v : {s.base_recess_m, s.taper_length_m, s.taper_angle_rad, s.crown_m, s.camber_m,
-                   s.twist_m})
+  for (double v :
+       {s.base_recess_m, s.taper_length_m, s.taper_angle_rad, s.crown_m, s.camber_m, s.twist_m})
     if (!std::isfinite(v))
-      throw InputError(file, 0, "slider geometry", "base recess, taper, crown, camber and twist "
-                                                   "must be finite");
+      throw InputError(file, 0, "slider geometry",
+                       "base recess, taper, crown, camber and twist "
+                       "must be finite");
   if (s.taper_length_m < 0.0)
     throw InputError(file, 0, "taper length", "must be >= 0, got " + num(s.taper_length_m));
 
@@ -61,16 +62,17 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
     const WallProfile& wp = s.walls[w];
     const std::string f = "wall profile " + std::to_string(w + 1);
     if (wp.distance_m.size() != wp.depth_m.size() || wp.distance_m.empty())
-      throw InputError(file, 0, f, "needs as many distances as depths, at least one (got " +
-                                       std::to_string(wp.distance_m.size()) + " and " +
-                                       std::to_string(wp.depth_m.size()) + ")");
+      throw InputError(file, 0, f,
+                       "needs as many distances as depths, at least one (got " +
+                           std::to_string(wp.distance_m.size()) + " and " +
+                           std::to_string(wp.depth_m.size()) + ")");
     for (size_t k = 0; k < wp.distance_m.size(); ++k) {
       if (!std::isfinite(wp.distance_m[k]) || !std::isfinite(wp.depth_m[k]))
         throw InputError(file, 0, f, "point " + std::to_string(k + 1) + " is not finite");
       if (k > 0 && !(wp.distance_m[k] > wp.distance_m[k - 1]))
         throw InputError(file, 0, f,
-                         "distances must increase strictly: " + num(wp.distance_m[k]) +
-                             " after " + num(wp.distance_m[k - 1]));
+                         "distances must increase strictly: " + num(wp.distance_m[k]) + " after " +
+                             num(wp.distance_m[k - 1]));
     }
   }
 
@@ -131,7 +133,7 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
     // Wall profiles: only step rails shallower than the base recess (CML rule).
     if (p.plane || r.edge_wall.empty() || !(r.depth_m < s.base_recess_m)) continue;
     const double orient = area2 >= 0.0 ? 1.0 : -1.0;  // +1 counter-clockwise
-    std::vector<int> edge_index(nv, -1);               // wall_edges_ index of each flagged edge
+    std::vector<int> edge_index(nv, -1);              // wall_edges_ index of each flagged edge
     for (int v = 0; v < nv; ++v) {
       if (r.edge_wall[v] == 0) continue;
       const Vec2& a = r.vertices_m[v];
@@ -351,7 +353,8 @@ std::vector<double> sample_positions(const Grid1D& g, int s) {
   std::vector<double> p(static_cast<size_t>(n) * s);
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < s; ++k)
-      p[static_cast<size_t>(i) * s + k] = g.face_m[i] + (k + 0.5) * (g.face_m[i + 1] - g.face_m[i]) / s;
+      p[static_cast<size_t>(i) * s + k] =
+          g.face_m[i] + (k + 0.5) * (g.face_m[i + 1] - g.face_m[i]) / s;
   return p;
 }
 
@@ -367,7 +370,7 @@ struct RasterRows {
   std::vector<std::vector<double>>* row_buf;  // per chunk: values (nx s) + faces (nx + 1)
   std::vector<std::vector<int>>* own_buf;
   std::vector<std::vector<double>>* acc_buf;  // per chunk: CV row sums (nx) + x-face sums (nx + 1)
-  std::vector<double>* painted;  // (ny) x (nrails + 1) per CV row
+  std::vector<double>* painted;               // (ny) x (nrails + 1) per CV row
   int chunk_rows;
   int n_items;
   HostView2D cv, xface, yface;
@@ -488,7 +491,8 @@ std::vector<RecessLevel> group_levels(const Slider& sl, const std::vector<double
 Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples) {
   ProfileRegion region("liftoff::build_clearance");
   if (subsamples < 1)
-    throw InputError("", 0, "geometry_subsamples", "must be >= 1, got " + std::to_string(subsamples));
+    throw InputError("", 0, "geometry_subsamples",
+                     "must be >= 1, got " + std::to_string(subsamples));
   const SliderShape shape(slider);
   const int nx = grid.nx(), ny = grid.ny(), s = subsamples;
   LIFTOFF_REQUIRE(nx >= 2 && ny >= 2, "grid too small");
@@ -499,9 +503,12 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   c.grid = grid;
   c.subsamples = s;
   // Every entry is written by the rasteriser: no zero fill.
-  c.h_recess_cv = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_cv"), nx, ny);
-  c.h_recess_xface = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_xface"), nx + 1, ny);
-  c.h_recess_yface = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_yface"), nx, ny + 1);
+  c.h_recess_cv =
+      HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_cv"), nx, ny);
+  c.h_recess_xface = HostView2D(
+      Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_xface"), nx + 1, ny);
+  c.h_recess_yface = HostView2D(
+      Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_yface"), nx, ny + 1);
 
   const std::vector<double> xs = sample_positions(grid.x, s);
   const std::vector<double> ys = sample_positions(grid.y, s);
@@ -518,8 +525,10 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   for (auto& sc : scratch) sc.reserve(nx * s + nx + 1, shape.max_vertices());
   std::vector<double> painted(static_cast<size_t>(ny) * nown, 0.0);
 
-  RasterRows f{&shape, &grid, s, &xs, &ys, &scratch, &row_buf, &own_buf, &acc_buf, &painted,
-               chunk_rows, n_items, c.h_recess_cv, c.h_recess_xface, c.h_recess_yface};
+  RasterRows f{
+      &shape,          &grid,    s,        &xs,        &ys,     &scratch,      &row_buf,
+      &own_buf,        &acc_buf, &painted, chunk_rows, n_items, c.h_recess_cv, c.h_recess_xface,
+      c.h_recess_yface};
   Kokkos::parallel_for(
       "liftoff::build_clearance::rows",
       Kokkos::RangePolicy<HostExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, n_chunks), f);
@@ -527,7 +536,8 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
 
   c.painted_area_m2.assign(nown, 0.0);
   for (int j = 0; j < ny; ++j)
-    for (int o = 0; o < nown; ++o) c.painted_area_m2[o] += painted[static_cast<size_t>(j) * nown + o];
+    for (int o = 0; o < nown; ++o)
+      c.painted_area_m2[o] += painted[static_cast<size_t>(j) * nown + o];
   c.levels = group_levels(slider, c.painted_area_m2);
 
   to_device(c.recess_cv, c.h_recess_cv, "liftoff::Clearance::recess_cv");
@@ -550,12 +560,12 @@ void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D 
   const int nx = c.grid.nx(), ny = c.grid.ny();
   LIFTOFF_REQUIRE(static_cast<int>(h_cv.extent(0)) == nx && static_cast<int>(h_cv.extent(1)) == ny,
                   "h_cv must be (nx, ny)");
-  LIFTOFF_REQUIRE(static_cast<int>(h_xface.extent(0)) == nx + 1 &&
-                      static_cast<int>(h_xface.extent(1)) == ny,
-                  "h_xface must be (nx+1, ny)");
-  LIFTOFF_REQUIRE(static_cast<int>(h_yface.extent(0)) == nx &&
-                      static_cast<int>(h_yface.extent(1)) == ny + 1,
-                  "h_yface must be (nx, ny+1)");
+  LIFTOFF_REQUIRE(
+      static_cast<int>(h_xface.extent(0)) == nx + 1 && static_cast<int>(h_xface.extent(1)) == ny,
+      "h_xface must be (nx+1, ny)");
+  LIFTOFF_REQUIRE(
+      static_cast<int>(h_yface.extent(0)) == nx && static_cast<int>(h_yface.extent(1)) == ny + 1,
+      "h_yface must be (nx, ny+1)");
   SpacingFunctor f;
   f.recess_cv = c.recess_cv;
   f.recess_xface = c.recess_xface;

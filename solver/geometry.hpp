@@ -55,18 +55,18 @@ class SliderShape {
     std::vector<PolyEdge> edges;
     double ymin, ymax;
     bool plane;
-    double depth;            ///< Step rails
-    double pa, pb, pc;       ///< Plane rails: recess = pa x + pb y + pc
+    double depth;       ///< Step rails
+    double pa, pb, pc;  ///< Plane rails: recess = pa x + pb y + pc
   };
   /// One flagged edge of a walled step rail (depth < base recess).
   struct WallEdge {
-    int rail, wall;                 ///< rail index, 0-based wall index
-    double ax, ay, bx, by;          ///< edge from a to b
-    double ux, uy, len;             ///< unit direction and length
-    double nx, ny;                  ///< outward unit normal
+    int rail, wall;         ///< rail index, 0-based wall index
+    double ax, ay, bx, by;  ///< edge from a to b
+    double ux, uy, len;     ///< unit direction and length
+    double nx, ny;          ///< outward unit normal
     double prev_ux, prev_uy, next_ux, next_uy;
-    bool round_start, round_end;    ///< convex vertex shared with another flagged edge
-    double x0, x1, y0, y1;          ///< bounding box of the band (edge grown by the band width)
+    bool round_start, round_end;  ///< convex vertex shared with another flagged edge
+    double x0, x1, y0, y1;        ///< bounding box of the band (edge grown by the band width)
   };
 
  private:
@@ -80,7 +80,7 @@ class SliderShape {
 
 /// One recess level of the summary (see recess_levels).
 struct RecessLevel {
-  double depth_m;      ///< nominal level (plane rails: the plane at the polygon's vertex mean)
+  double depth_m;  ///< nominal level (plane rails: the plane at the polygon's vertex mean)
   double area_m2;
   int rails = 0;       ///< polygons painted at this level (0: base recess only)
   bool plane = false;  ///< a plane (ramp) rail, listed on its own

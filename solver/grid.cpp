@@ -93,8 +93,8 @@ Grid1D graded_grid_1d(int n, double extent_m, const std::vector<GridSection>& se
                              " m, got " + num(end));
       if (sec.end_index != n - 1)
         throw InputError("", 0, field + ".end_index",
-                         "the last section must end at node " + std::to_string(n - 1) +
-                             ", got " + std::to_string(sec.end_index));
+                         "the last section must end at node " + std::to_string(n - 1) + ", got " +
+                             std::to_string(sec.end_index));
       end = extent_m;
     }
     if (!std::isfinite(end) || !(end > start + tol) || end > extent_m + tol)
@@ -103,9 +103,8 @@ Grid1D graded_grid_1d(int n, double extent_m, const std::vector<GridSection>& se
                            num(end) + " after " + num(start));
     if (sec.end_index <= start_index || sec.end_index > n - 1)
       throw InputError("", 0, field + ".end_index",
-                       "end indices must increase inside (0, " + std::to_string(n - 1) +
-                           "]: got " + std::to_string(sec.end_index) + " after " +
-                           std::to_string(start_index));
+                       "end indices must increase inside (0, " + std::to_string(n - 1) + "]: got " +
+                           std::to_string(sec.end_index) + " after " + std::to_string(start_index));
     if (!(sec.ratio > 0.0) || !std::isfinite(sec.ratio))
       throw InputError("", 0, field + ".ratio",
                        "expansion ratio must be positive and finite, got " + num(sec.ratio));
@@ -124,8 +123,8 @@ namespace {
 // Mirror image about the centre: node j and node n-1-j at equal distance from the edges.
 Grid1D symmetric_grid(int n, double extent_m, const std::vector<GridSection>& sections) {
   if (n % 2 == 0)
-    throw InputError("", 0, "grid.ny", "a symmetric y grid needs an odd node count, got " +
-                                           std::to_string(n));
+    throw InputError("", 0, "grid.ny",
+                     "a symmetric y grid needs an odd node count, got " + std::to_string(n));
   const int half = (n - 1) / 2;
   const double centre = 0.5 * extent_m;
   std::vector<double> y(n);
@@ -159,8 +158,10 @@ Grid make_grid(const Slider& slider, const GridSpec& spec) {
   // Name the axis as the case file does: numerics.grid.x_section[2].end_index.
   auto axis = [](const InputError& e, const char* a) {
     std::string f = e.field();
-    if (f.rfind("section[", 0) == 0) f = std::string("numerics.grid.") + a + "_" + f;
-    else f = std::string("numerics.grid (") + a + "): " + f;
+    if (f.rfind("section[", 0) == 0)
+      f = std::string("numerics.grid.") + a + "_" + f;
+    else
+      f = std::string("numerics.grid (") + a + "): " + f;
     return InputError(e.file(), e.line(), f, e.message());
   };
   try {

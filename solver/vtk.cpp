@@ -21,11 +21,16 @@ bool little_endian() {
 std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '&') o += "&amp;";
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
+    if (c == '&')
+      o += "&amp;";
+    else if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
   }
   return o;
 }
@@ -43,7 +48,8 @@ void write_vtr(const std::string& path, const Grid& grid, const std::vector<VtkF
   for (const VtkField& f : fields) {
     std::vector<double> b(static_cast<size_t>(nx) * ny);
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) b[static_cast<size_t>(j) * nx + i] = f.values(i, j);  // x fastest
+      for (int i = 0; i < nx; ++i)
+        b[static_cast<size_t>(j) * nx + i] = f.values(i, j);  // x fastest
     blocks.push_back(std::move(b));
   }
   blocks.push_back(grid.x.node_m);
@@ -73,8 +79,8 @@ void write_vtr(const std::string& path, const Grid& grid, const std::vector<VtkF
   const char* axes[] = {"x_m", "y_m", "z_m"};
   for (int a = 0; a < 3; ++a)
     xml << "        <DataArray type=\"Float64\" Name=\"" << axes[a]
-        << "\" NumberOfComponents=\"1\" format=\"appended\" offset=\""
-        << offsets[fields.size() + a] << "\"/>\n";
+        << "\" NumberOfComponents=\"1\" format=\"appended\" offset=\"" << offsets[fields.size() + a]
+        << "\"/>\n";
   xml << "      </Coordinates>\n    </Piece>\n  </RectilinearGrid>\n"
       << "  <AppendedData encoding=\"raw\">\n   _";
 

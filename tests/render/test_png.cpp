@@ -1,11 +1,11 @@
 // PNG writer (read back with libpng's classic API, independently of read_png) and colour map.
 #include <gtest/gtest.h>
 #include <png.h>
+#include <unistd.h>
 
 #include <csetjmp>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 #include "render/colormap.hpp"
 #include "render/png.hpp"
@@ -57,7 +57,8 @@ void png_round_trip() {
   ImageRGB8 img(37, 21);  // odd sizes: no row padding assumptions
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
-      const std::uint8_t c[3] = {static_cast<std::uint8_t>(7 * x), static_cast<std::uint8_t>(11 * y),
+      const std::uint8_t c[3] = {static_cast<std::uint8_t>(7 * x),
+                                 static_cast<std::uint8_t>(11 * y),
                                  static_cast<std::uint8_t>((x * y) % 256)};
       img.set(x, y, c);
     }
@@ -72,8 +73,7 @@ void png_round_trip() {
   int mismatches = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
-      for (int ch = 0; ch < 3; ++ch)
-        mismatches += raw.rows[y][3 * x + ch] != img.at(x, y)[ch];
+      for (int ch = 0; ch < 3; ++ch) mismatches += raw.rows[y][3 * x + ch] != img.at(x, y)[ch];
   EXPECT_EQ(mismatches, 0);
   // Our own reader agrees too.
   const ImageRGB8 back = read_png(path);

@@ -33,8 +33,7 @@ Rail polygon(std::vector<Vec2> v, double depth, std::vector<int> walls = {}) {
 // left) give the wall index of that side.
 Rail rect(double x0, double y0, double x1, double y1, double depth, bool clockwise = false,
           int wb = 0, int wr = 0, int wt = 0, int wl = 0) {
-  if (!clockwise)
-    return polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, depth, {wb, wr, wt, wl});
+  if (!clockwise) return polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, depth, {wb, wr, wt, wl});
   // Clockwise: (x0,y0) -> (x0,y1) -> (x1,y1) -> (x1,y0): edges left, top, right, bottom.
   return polygon({{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}}, depth, {wl, wt, wr, wb});
 }
@@ -78,7 +77,8 @@ void crown_camber_twist_point_values() {
   EXPECT_NEAR(recess_at(s, L / 2, W), -20 * nm, tol);
   EXPECT_NEAR(recess_at(s, 0.0, W / 2), -5 * nm, tol);  // leading edge: camber only
   EXPECT_NEAR(recess_at(s, L, W / 2), -5 * nm, tol);
-  EXPECT_NEAR(recess_at(s, L, W), -3 * nm, tol);  // corners: +twist toward the disk at (L, W), (0, 0)
+  EXPECT_NEAR(recess_at(s, L, W), -3 * nm,
+              tol);  // corners: +twist toward the disk at (L, W), (0, 0)
   EXPECT_NEAR(recess_at(s, 0.0, 0.0), -3 * nm, tol);
   EXPECT_NEAR(recess_at(s, L, 0.0), 3 * nm, tol);
   EXPECT_NEAR(recess_at(s, 0.0, W), 3 * nm, tol);
@@ -164,9 +164,9 @@ void plane_rails() {
   tri.plane_depth_m = {0.1 * um, 0.3 * um, 0.5 * um};
   s.rails.push_back(tri);
   // A clockwise quadrilateral plane rail: depth rises with x only.
-  Rail quad = polygon({{0.7 * mm, 0.1 * mm}, {0.7 * mm, 0.5 * mm}, {0.9 * mm, 0.5 * mm},
-                       {0.9 * mm, 0.1 * mm}},
-                      0.0);
+  Rail quad = polygon(
+      {{0.7 * mm, 0.1 * mm}, {0.7 * mm, 0.5 * mm}, {0.9 * mm, 0.5 * mm}, {0.9 * mm, 0.1 * mm}},
+      0.0);
   quad.type = RailType::Plane;
   quad.plane_depth_m = {0.0, 0.0, 0.4 * um};
   s.rails.push_back(quad);
@@ -203,7 +203,7 @@ void wall_profile_values() {
     EXPECT_NEAR(recess_at(s, xr + 6 * um, 0.35 * mm), 1.0 * um, tol);  // beyond the band
     EXPECT_NEAR(recess_at(s, 0.45 * mm, yt + 2 * um), 0.3 * um, tol);
     EXPECT_NEAR(recess_at(s, 0.45 * mm, 0.2 * mm - 1 * um), 1.0 * um, tol);  // sharp side
-    EXPECT_NEAR(recess_at(s, 0.45 * mm, 0.35 * mm), 0.0, tol);              // rail top
+    EXPECT_NEAR(recess_at(s, 0.45 * mm, 0.35 * mm), 0.0, tol);               // rail top
     // Convex corner between two flagged sides: rounded, distance to the vertex.
     const double r = 3 * um, d = r / std::sqrt(2.0);
     EXPECT_NEAR(recess_at(s, xr + d, yt + d), 0.3 * um + 0.5 * um / 3, tol);
@@ -216,10 +216,10 @@ void wall_profile_values() {
     Slider u = s;
     u.rails.insert(u.rails.begin(), rect(0.55 * mm, 0.25 * mm, 0.7 * mm, 0.3 * mm, 0.1 * um));
     u.rails.push_back(rect(0.6 * mm, 0.4 * mm, 0.7 * mm, 0.45 * mm, 0.05 * um));
-    EXPECT_NEAR(recess_at(u, xr + 3.5 * um, 0.27 * mm), 0.1 * um, tol);     // min(0.55, 0.1)
-    EXPECT_NEAR(recess_at(u, xr + 0.5 * um, 0.27 * mm), 0.075 * um, tol);   // min(0.075, 0.1)
-    EXPECT_NEAR(recess_at(u, xr + 3.5 * um, 0.42 * mm), 0.05 * um, tol);    // later rail
-    EXPECT_NEAR(recess_at(u, xr + 3.5 * um, 0.35 * mm), 0.55 * um, tol);    // untouched
+    EXPECT_NEAR(recess_at(u, xr + 3.5 * um, 0.27 * mm), 0.1 * um, tol);    // min(0.55, 0.1)
+    EXPECT_NEAR(recess_at(u, xr + 0.5 * um, 0.27 * mm), 0.075 * um, tol);  // min(0.075, 0.1)
+    EXPECT_NEAR(recess_at(u, xr + 3.5 * um, 0.42 * mm), 0.05 * um, tol);   // later rail
+    EXPECT_NEAR(recess_at(u, xr + 3.5 * um, 0.35 * mm), 0.55 * um, tol);   // untouched
 
     // A step rail deeper than the base recess has no walls.
     Slider deep = s;
@@ -282,8 +282,12 @@ Slider busy_slider() {
   Slider s = plain_slider(1.5 * um);
   s.walls.push_back({{0.0, 3 * um, 8 * um}, {0.0, 0.4 * um, 1.5 * um}});
   s.walls.push_back({{-2 * um, 0.0, 4 * um}, {0.1 * um, 0.2 * um, 0.3 * um}});
-  s.rails.push_back(polygon({{0.05 * mm, 0.05 * mm}, {0.9 * mm, 0.1 * mm}, {0.8 * mm, 0.7 * mm},
-                             {0.4 * mm, 0.75 * mm}, {0.5 * mm, 0.4 * mm}, {0.1 * mm, 0.6 * mm}},
+  s.rails.push_back(polygon({{0.05 * mm, 0.05 * mm},
+                             {0.9 * mm, 0.1 * mm},
+                             {0.8 * mm, 0.7 * mm},
+                             {0.4 * mm, 0.75 * mm},
+                             {0.5 * mm, 0.4 * mm},
+                             {0.1 * mm, 0.6 * mm}},
                             0.1 * um, {1, 1, 1, 0, 1, 1}));
   s.rails.push_back(rect(0.3 * mm, 0.2 * mm, 0.6 * mm, 0.35 * mm, 0.0, true, 2, 2, 2, 0));
   Rail pl = polygon({{0.6 * mm, 0.45 * mm}, {0.85 * mm, 0.5 * mm}, {0.7 * mm, 0.65 * mm}}, 0.0);
@@ -357,9 +361,15 @@ double lattice_bound(const std::vector<Vec2>& v, double dx, double dy) {
 void rail_areas_converge() {
   Slider s = plain_slider(2.0 * um);
   std::vector<std::vector<Vec2>> polys = {
-      {{0.1 * mm, 0.1 * mm}, {0.4 * mm, 0.15 * mm}, {0.2 * mm, 0.45 * mm}},                 // CCW
-      {{0.5 * mm, 0.1 * mm}, {0.55 * mm, 0.5 * mm}, {0.9 * mm, 0.45 * mm}, {0.85 * mm, 0.05 * mm}},  // CW
-      {{0.15 * mm, 0.55 * mm}, {0.45 * mm, 0.6 * mm}, {0.3 * mm, 0.65 * mm}, {0.45 * mm, 0.75 * mm},
+      {{0.1 * mm, 0.1 * mm}, {0.4 * mm, 0.15 * mm}, {0.2 * mm, 0.45 * mm}},  // CCW
+      {{0.5 * mm, 0.1 * mm},
+       {0.55 * mm, 0.5 * mm},
+       {0.9 * mm, 0.45 * mm},
+       {0.85 * mm, 0.05 * mm}},  // CW
+      {{0.15 * mm, 0.55 * mm},
+       {0.45 * mm, 0.6 * mm},
+       {0.3 * mm, 0.65 * mm},
+       {0.45 * mm, 0.75 * mm},
        {0.12 * mm, 0.72 * mm}}};  // non-convex
   const double depth[] = {0.0, 0.2 * um, 0.5 * um};
   ASSERT_GT(shoelace(polys[0]), 0.0);
@@ -386,7 +396,8 @@ void rail_areas_converge() {
       err[k][m] = std::fabs(area - exact);
       EXPECT_LE(err[k][m], lattice_bound(polys[k], dx, dy)) << "rail " << k << " grid " << sizes[m];
       // The sampled (painted) area classifies sample boxes instead of cells.
-      EXPECT_LE(std::fabs(c.painted_area_m2[k + 1] - exact), lattice_bound(polys[k], dx / ns, dy / ns));
+      EXPECT_LE(std::fabs(c.painted_area_m2[k + 1] - exact),
+                lattice_bound(polys[k], dx / ns, dy / ns));
     }
   }
   for (int k = 0; k < 3; ++k) {

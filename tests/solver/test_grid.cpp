@@ -63,7 +63,8 @@ void graded_grid_rejects_inconsistent_sections() {
   const double L = 1.0e-3;
   using S = std::vector<GridSection>;
   EXPECT_THROW(graded_grid_1d(65, L, S{{0.5e-3, 40, 1.0}, {0.9e-3, 64, 1.0}}), InputError);  // end
-  EXPECT_THROW(graded_grid_1d(65, L, S{{0.5e-3, 40, 1.0}, {1.0e-3, 60, 1.0}}), InputError);  // index
+  EXPECT_THROW(graded_grid_1d(65, L, S{{0.5e-3, 40, 1.0}, {1.0e-3, 60, 1.0}}),
+               InputError);  // index
   EXPECT_THROW(graded_grid_1d(65, L, S{{0.5e-3, 40, 1.0}, {0.4e-3, 50, 1.0}, {1e-3, 64, 1.0}}),
                InputError);  // positions not increasing
   EXPECT_THROW(graded_grid_1d(65, L, S{{0.5e-3, 40, 1.0}, {0.7e-3, 30, 1.0}, {1e-3, 64, 1.0}}),
