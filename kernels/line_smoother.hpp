@@ -12,7 +12,8 @@
 //   so any size works; a direction with few lines is not coarsened): operator-dependent
 //   prolongation (Dendy's black-box multigrid, Alcouffe et al. 1981: weights from the fine
 //   stencil collapsed across the interpolation line, so coefficient jumps and anisotropy are
-//   followed), restriction = its transpose, coarse operator = R A P (nine-point).
+//   followed), restriction = the transpose of the same construction applied to A^T (de Zeeuw
+//   1990; for symmetric A it is P^T), coarse operator = R A P (nine-point).
 //   Decoupled (Dirichlet) nodes neither give nor receive interpolated corrections.
 // All functors hold copies of the Views they need; none captures a host object.
 #include "kernels/tridiag.hpp"
@@ -319,11 +320,33 @@ struct CentreWeights {
   }
 };
 
-/// Coarse operator R A P (R = P^T), nine-point, in Patankar's convention, per coarse node.
+/// The transposed stencil AT (row p of A^T holds A(q, p)), used to build the restriction of
+/// convection-dominated (non-symmetric) systems from A^T rather than A (de Zeeuw 1990).
+template <bool Nine>
+struct TransposeStencil {
+  StencilFields A, AT;
+  int nx = 0, ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    const bool e = i + 1 < nx, w = i > 0, n = j + 1 < ny, s = j > 0;
+    AT.aE(i, j) = e ? A.aW(i + 1, j) : 0.0;
+    AT.aW(i, j) = w ? A.aE(i - 1, j) : 0.0;
+    AT.aN(i, j) = n ? A.aS(i, j + 1) : 0.0;
+    AT.aS(i, j) = s ? A.aN(i, j - 1) : 0.0;
+    if constexpr (Nine) {
+      AT.aNE(i, j) = (e && n) ? A.aSW(i + 1, j + 1) : 0.0;
+      AT.aNW(i, j) = (w && n) ? A.aSE(i - 1, j + 1) : 0.0;
+      AT.aSE(i, j) = (e && s) ? A.aNW(i + 1, j - 1) : 0.0;
+      AT.aSW(i, j) = (w && s) ? A.aNE(i - 1, j - 1) : 0.0;
+    }
+  }
+};
+
+/// Coarse operator R A P, nine-point, in Patankar's convention, per coarse node. R is the
+/// transpose of the weights Q (Q = P: Galerkin; Q from A^T: Petrov-Galerkin).
 template <bool Nine>
 struct GalerkinOperator {
   StencilFields A;  // fine
-  ProlongationWeights P;
+  ProlongationWeights P, Q;
   StencilFields C;  // coarse (b untouched)
   int nx = 0, ny = 0, cx = 2, cy = 2, ncx = 0, ncy = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
@@ -333,7 +356,7 @@ struct GalerkinOperator {
       if (pi < 0 || pi >= nx) continue;
       for (int pj = fj - 1; pj <= fj + 1; ++pj) {
         if (pj < 0 || pj >= ny) continue;
-        const double wp = prolongation_weight(P, nx, ny, cx, cy, pi, pj, I, J);
+        const double wp = prolongation_weight(Q, nx, ny, cx, cy, pi, pj, I, J);
         if (wp == 0.0) continue;
         for (int dj = -1; dj <= 1; ++dj) {
           const int qj = pj + dj;
@@ -376,10 +399,10 @@ struct GalerkinOperator {
   }
 };
 
-/// Coarse right-hand side = P^T r; coarse initial guess = 0.
+/// Coarse right-hand side = Q^T r; coarse initial guess = 0.
 struct RestrictResidual {
   View2D r;  // fine
-  ProlongationWeights P;
+  ProlongationWeights P;  // the restriction's weights Q
   View2D bc, xc;  // coarse
   int nx = 0, ny = 0, cx = 2, cy = 2;
   KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {

@@ -17,3 +17,7 @@ if(_lo_perf_sources MATCHES "cml_reader\\.cpp")
 endif()
 # Contact table kernel vs per-cell quadrature and a plain copy (perf/RESULTS.md).
 liftoff_add_perf(perf_contact SOURCES perf_contact.cpp)
+# OSMesa renderer frames per second per view (perf/RESULTS.md); says so and passes without OSMesa.
+liftoff_add_perf(perf_render SOURCES perf_render.cpp)
+# Multigrid vs Eigen SparseLU and single-grid line relaxation (perf/RESULTS.md).
+liftoff_add_perf(perf_multigrid SOURCES perf_multigrid.cpp ARGS --threads 2)

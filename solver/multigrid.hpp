@@ -1,7 +1,8 @@
 #pragma once
-// Multigrid for five-point systems (solver/stencil.hpp) on any grid size: Galerkin coarse levels
-// (R A P, nine-point) with operator-dependent prolongation (black-box multigrid), alternating
-// zebra line relaxation on every level, V/W/F cycles, full multigrid for cold starts.
+// Multigrid for five-point systems (solver/stencil.hpp) on any grid size: Petrov-Galerkin coarse
+// levels (Q^T A P, nine-point) with operator-dependent prolongation P from A and restriction
+// from A^T (black-box multigrid, de Zeeuw's variant for convection), alternating zebra line
+// relaxation on every level, V/W/F cycles, full multigrid for cold starts.
 // See docs/multigrid.md for the method, the measurements behind the defaults and the limits.
 //
 // Usage: Multigrid mg; mg.setup(nx, ny, opts);   // allocates every level, once
@@ -25,6 +26,11 @@ struct MultigridOptions {
   double tolerance = 1e-10;  ///< on the residual 2-norm, relative to the initial residual
   /// Factor on each prolonged correction (1: plain Galerkin correction; > 1 over-correction).
   double correction_scale = 1.0;
+  /// V-cycles only: restriction from the transposed operator (Petrov-Galerkin, about twice as
+  /// fast on convective systems); a solve falls back to Galerkin (R = P^T) for good when a cycle
+  /// after the first reduces the residual by less than 2x. W and F cycles always use Galerkin
+  /// (with the transposed restriction they can diverge on graded grids). false: Galerkin.
+  bool transpose_restriction = true;
 };
 
 struct MultigridResult {
@@ -68,6 +74,8 @@ class Multigrid {
     StencilFields A;     ///< level 0: the caller's five-point system; coarse: nine-point, owned
     View2D x, r, work, mask;
     ProlongationWeights P;  ///< from the next coarser level to this one (not on the coarsest)
+    ProlongationWeights Q;  ///< restriction R = Q^T (Q built like P from the transposed stencil)
+    StencilFields AT;       ///< transposed stencil (off-diagonals only), for Q
     View1D partial;     ///< per-row sums of squares (deterministic norms)
     HostView1D host_partial;
   };
@@ -93,6 +101,9 @@ class Multigrid {
   MultigridOptions options_;
   std::vector<Level> levels_;
   int cycle_index_ = 0;  ///< for error messages
+  bool transpose_restriction_ = true;  ///< this solve's restriction (see MultigridOptions)
+  /// After a cycle: switch to Galerkin and rebuild the coarse levels if the residual grew.
+  void guard_restriction(const MultigridResult& res);
 };
 
 }  // namespace liftoff

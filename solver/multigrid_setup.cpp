@@ -62,6 +62,20 @@ void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
       lev.P.w10 = field(tag, "P.w10", lx, ly);
       lev.P.w01 = field(tag, "P.w01", lx, ly);
       lev.P.w11 = field(tag, "P.w11", lx, ly);
+      lev.Q.w00 = field(tag, "Q.w00", lx, ly);
+      lev.Q.w10 = field(tag, "Q.w10", lx, ly);
+      lev.Q.w01 = field(tag, "Q.w01", lx, ly);
+      lev.Q.w11 = field(tag, "Q.w11", lx, ly);
+      lev.AT.aE = field(tag, "AT.aE", lx, ly);
+      lev.AT.aW = field(tag, "AT.aW", lx, ly);
+      lev.AT.aN = field(tag, "AT.aN", lx, ly);
+      lev.AT.aS = field(tag, "AT.aS", lx, ly);
+      if (l > 0) {
+        lev.AT.aNE = field(tag, "AT.aNE", lx, ly);
+        lev.AT.aNW = field(tag, "AT.aNW", lx, ly);
+        lev.AT.aSE = field(tag, "AT.aSE", lx, ly);
+        lev.AT.aSW = field(tag, "AT.aSW", lx, ly);
+      }
     }
     lev.partial = View1D(tag + ".partial", lx);
     lev.host_partial = Kokkos::create_mirror_view(lev.partial);

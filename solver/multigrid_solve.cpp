@@ -108,11 +108,21 @@ void Multigrid::cycle(int l, MultigridOptions::Cycle type) {
   relax(l, options_.post_sweeps);
 }
 
+void Multigrid::guard_restriction(const MultigridResult& res) {
+  const size_t n = res.history.size();
+  if (transpose_restriction_ && n >= 3 && res.history[n - 1] > 0.5 * res.history[n - 2]) {
+    transpose_restriction_ = false;
+    build_hierarchy();
+  }
+}
+
 MultigridResult Multigrid::solve(const Stencil5& A, View2D x) {
   ProfileRegion region("liftoff::Multigrid::solve");
   Kokkos::fence();
   Kokkos::Timer timer;
   bind_fine(A, x);
+  transpose_restriction_ =
+      options_.transpose_restriction && options_.cycle == MultigridOptions::Cycle::V;
   build_hierarchy();
   MultigridResult res;
   cycle_index_ = 0;
@@ -130,6 +140,7 @@ MultigridResult Multigrid::solve(const Stencil5& A, View2D x) {
     norm = residual(0);
     res.history.push_back(norm);
     check_residual(norm, res.initial_residual, res.cycles, "cycle");
+    guard_restriction(res);
   }
   finish(res, options_.tolerance, timer);
   return res;
@@ -140,6 +151,8 @@ MultigridResult Multigrid::solve_fmg(const Stencil5& A, View2D x) {
   Kokkos::fence();
   Kokkos::Timer timer;
   bind_fine(A, x);
+  transpose_restriction_ =
+      options_.transpose_restriction && options_.cycle == MultigridOptions::Cycle::V;
   build_hierarchy();
   Level& f = levels_[0];
   Kokkos::parallel_for("liftoff::Multigrid::dirichlet_lift", MDPolicy2D({0, 0}, {f.nx, f.ny}),
@@ -183,6 +196,7 @@ MultigridResult Multigrid::solve_fmg(const Stencil5& A, View2D x) {
     norm = residual(0);
     res.history.push_back(norm);
     check_residual(norm, res.initial_residual, res.cycles, "cycle");
+    guard_restriction(res);
   }
   finish(res, options_.tolerance, timer);
   return res;

@@ -1,5 +1,6 @@
-// Multigrid inter-level transfers: operator-dependent prolongation weights, Galerkin coarse
-// operators R A P, residual restriction R = P^T, and the prolongation of coarse corrections.
+// Multigrid inter-level transfers: operator-dependent prolongation weights P (from A) and
+// restriction weights Q (the same construction on A^T), Petrov-Galerkin coarse operators
+// Q^T A P, residual restriction Q^T r, and the prolongation of coarse corrections.
 #include <cmath>
 
 #include "kernels/line_smoother.hpp"
@@ -9,32 +10,48 @@ namespace liftoff {
 
 namespace {
 template <bool Nine>
-void weights_and_operator(const StencilFields& A, const View2D& mask,
-                          const ProlongationWeights& P, const StencilFields& C, int nx, int ny,
-                          int cx, int cy, int ncx, int ncy) {
+void weights_and_operator(const StencilFields& A, StencilFields AT, const View2D& mask,
+                          const ProlongationWeights& P, const ProlongationWeights& Q,
+                          const StencilFields& C, int nx, int ny, int cx, int cy, int ncx,
+                          int ncy, bool petrov) {
   const MDPolicy2D fine({0, 0}, {nx, ny});
   Kokkos::parallel_for("liftoff::Multigrid::edge_weights", fine,
                        EdgeWeights<Nine>{A, mask, P, nx, ny, cx, cy});
   Kokkos::parallel_for("liftoff::Multigrid::centre_weights", fine,
                        CentreWeights<Nine>{A, mask, P, nx, ny, cx, cy});
+  if (petrov) {
+    AT.aP = A.aP;
+    AT.b = A.b;
+    Kokkos::parallel_for("liftoff::Multigrid::transpose", fine,
+                         TransposeStencil<Nine>{A, AT, nx, ny});
+    Kokkos::parallel_for("liftoff::Multigrid::edge_weights_t", fine,
+                         EdgeWeights<Nine>{AT, mask, Q, nx, ny, cx, cy});
+    Kokkos::parallel_for("liftoff::Multigrid::centre_weights_t", fine,
+                         CentreWeights<Nine>{AT, mask, Q, nx, ny, cx, cy});
+  }
   Kokkos::parallel_for("liftoff::Multigrid::galerkin", MDPolicy2D({0, 0}, {ncx, ncy}),
-                       GalerkinOperator<Nine>{A, P, C, nx, ny, cx, cy, ncx, ncy});
+                       GalerkinOperator<Nine>{A, P, petrov ? Q : P, C, nx, ny, cx, cy, ncx, ncy});
 }
 }  // namespace
 
 void Multigrid::coarse_operator(int l) {
   const Level& f = levels_[l];
   const Level& c = levels_[l + 1];
+  // Restriction from A^T (docs/multigrid.md: at cell Peclet 10, 129^2, 17 -> 9 cycles) unless
+  // the solve fell back to Galerkin.
+  const bool petrov = transpose_restriction_;
   if (l == 0)
-    weights_and_operator<false>(f.A, f.mask, f.P, c.A, f.nx, f.ny, f.cx, f.cy, c.nx, c.ny);
+    weights_and_operator<false>(f.A, f.AT, f.mask, f.P, f.Q, c.A, f.nx, f.ny, f.cx, f.cy, c.nx,
+                                c.ny, petrov);
   else
-    weights_and_operator<true>(f.A, f.mask, f.P, c.A, f.nx, f.ny, f.cx, f.cy, c.nx, c.ny);
+    weights_and_operator<true>(f.A, f.AT, f.mask, f.P, f.Q, c.A, f.nx, f.ny, f.cx, f.cy, c.nx,
+                               c.ny, petrov);
 }
 
 void Multigrid::restrict_residual(int l) {
   const Level& f = levels_[l];
   const Level& c = levels_[l + 1];
-  RestrictResidual op{f.r, f.P, c.A.b, c.x, f.nx, f.ny, f.cx, f.cy};
+  RestrictResidual op{f.r, transpose_restriction_ ? f.Q : f.P, c.A.b, c.x, f.nx, f.ny, f.cx, f.cy};
   Kokkos::parallel_for("liftoff::Multigrid::restrict", MDPolicy2D({0, 0}, {c.nx, c.ny}), op);
 }
 
