@@ -19,6 +19,10 @@ target_sources(liftoff PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/grid.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/vtk.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/attitude.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/summary_json.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/takeoff_qs.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/snapshot.cpp
 )
 # Quad precision (libquadmath) for the exact Fukui-Kaneko formula in flow_factor.cpp; long double otherwise.
 include(CheckCXXSourceCompiles)

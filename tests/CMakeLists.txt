@@ -58,6 +58,10 @@ liftoff_add_test(test_reynolds_2d SOURCES solver/test_reynolds_2d.cpp)
 liftoff_add_test(test_grid SOURCES solver/test_grid.cpp)
 liftoff_add_test(test_geometry SOURCES solver/test_geometry.cpp)
 liftoff_add_test(test_png SOURCES render/test_png.cpp)
+liftoff_add_test(test_snapshot SOURCES solver/test_snapshot.cpp)
+# OSMesa renderer: reference images (tests/data/render_*.png), colour-map ends, determinism;
+# skips with the reason when built without OSMesa.
+liftoff_add_test(test_render SOURCES render/test_render.cpp)
 liftoff_add_test(test_vtk SOURCES solver/test_vtk.cpp)
 # The pico-sample geometry test needs the CML rail.dat reader; it skips until that is built.
 get_target_property(_lo_sources liftoff SOURCES)
@@ -113,3 +117,19 @@ liftoff_add_cli_test(cli_convert_malformed_fails
 liftoff_add_cli_test(cli_convert_malformed_message
   ARGS convert ${PROJECT_SOURCE_DIR}/tests/data/malformed-cml/run.dat -o ${CMAKE_CURRENT_BINARY_DIR}/malformed.toml
   PASS_REGEX "input error: .*malformed-cml/rail\\.dat:14: field 'rail 2 vertex 3 y': not a number: 'abc'")
+# Static attitude (solver/attitude.cpp, apps/cmd_fly.cpp): taper-flat slider on coarse grids.
+liftoff_add_test(test_attitude SOURCES solver/test_attitude.cpp)
+liftoff_add_test(test_tov SOURCES solver/test_tov.cpp)
+# Agreement with CML Air on the pico sample at 193 x 193 (a few minutes on 2 cores).
+liftoff_add_test(test_pico_cml SOURCES solver/test_pico_cml.cpp LABELS slow TIMEOUT 900)
+# liftoff fly on a coarse taper-flat case: converges, flies tens of nm high, writes the JSON.
+liftoff_add_cli_test(cli_fly_taper_flat
+  ARGS fly ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 49 --ny 33 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_tf
+  PASS_REGEX "converged after [0-9]+ iterations.*nominal fly height [1-9][0-9]\\.[0-9]+ nm.*wrote .*summary\\.json")
+liftoff_add_cli_test(cli_fly_cannot_fly
+  ARGS fly ${PROJECT_SOURCE_DIR}/tests/data/cannot-fly.toml --nx 33 --ny 25 --no-fields -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_cf
+  PASS_REGEX "NOT CONVERGED.*reason: the slider cannot fly")
+# liftoff tov on a coarse taper-flat case: finds the take-off speed, writes CSV, JSON and PNG.
+liftoff_add_cli_test(cli_tov_taper_flat
+  ARGS tov ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 33 --ny 25 --steps 6 --max-speed 4 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_tov_tf
+  PASS_REGEX "take-off velocity [0-9]+\\.[0-9]+ m/s.*wrote .*tov\\.csv, .*tov\\.json, .*tov\\.png")
