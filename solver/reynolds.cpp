@@ -104,7 +104,44 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
   A_.aN = View2D("liftoff::Reynolds::aN", nx_, ny_);
   A_.aS = View2D("liftoff::Reynolds::aS", nx_, ny_);
   A_.b = View2D("liftoff::Reynolds::b", nx_, ny_);
-  direct_.setup(nx_, ny_);
+  direct_ready_ = false;
+  if (opt_.linear_solver == LinearSolverKind::Direct) {
+    direct_.setup(nx_, ny_);
+    direct_ready_ = true;
+  } else {
+    mg_.setup(nx_, ny_, opt_.multigrid);
+  }
+}
+
+LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {
+  if (linear_) return linear_(A_, dP_);
+  if (opt_.linear_solver == LinearSolverKind::Multigrid && st.direct_fallbacks == 0) {
+    try {
+      const MultigridResult m = mg_.solve(A_, dP_);
+      if (m.converged) {
+        LinearSolveReport r;
+        r.cycles = m.cycles;
+        r.initial_residual = m.initial_residual;
+        r.final_residual = m.final_residual;
+        r.seconds = m.seconds;
+        r.converged = true;
+        st.linear_factors.push_back(m.convergence_factor);
+        return r;
+      }
+    } catch (const Error&) {
+      // fall through to the direct solver for this step (counted in the stats)
+    }
+    // the multigrid could not solve this step: SparseLU does, and the rest of this solve
+    ++st.direct_fallbacks;
+    Kokkos::deep_copy(dP_, 0.0);
+  } else if (opt_.linear_solver == LinearSolverKind::Multigrid) {
+    ++st.direct_fallbacks;
+  }
+  if (!direct_ready_) {  // first fallback: set up the direct solver once
+    direct_.setup(nx_, ny_);
+    direct_ready_ = true;
+  }
+  return direct_.solve(A_, dP_);
 }
 
 void ReynoldsSolver::check_spacing(ConstView2D h_cv, ConstView2D h_xface,
@@ -303,7 +340,7 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     }
     // linear solve for the step
     Kokkos::deep_copy(dP, 0.0);
-    const LinearSolveReport lr = linear_ ? linear_(A_, dP) : direct_.solve(A_, dP);
+    const LinearSolveReport lr = linear_solve(st);
     st.linear_cycles += lr.cycles;
     st.linear_seconds += lr.seconds;
     st.iterations = it;

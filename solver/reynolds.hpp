@@ -16,6 +16,7 @@
 #include "solver/direct_solver.hpp"
 #include "solver/flow_factor.hpp"
 #include "solver/grid.hpp"
+#include "solver/multigrid.hpp"
 #include "solver/stencil.hpp"
 
 namespace liftoff {
@@ -26,6 +27,12 @@ enum class TimeScheme { ImplicitEuler, BDF2 };
 /// zero flux (dP/dY = 0: with y-uniform data this is the infinitely wide slider, a genuine 1-D
 /// mode of the same 2-D discretisation).
 enum class YBoundary { Ambient, ZeroFlux };
+/// Linear solver for each Newton/Picard step.
+enum class LinearSolverKind {
+  Multigrid,  ///< solver/multigrid.hpp (default). If it fails on a step (diverges, does not
+              ///< converge in max_cycles), SparseLU solves that step and the rest of the solve.
+  Direct      ///< Eigen SparseLU (solver/direct_solver.hpp)
+};
 
 struct ReynoldsOptions {
   DiffScheme scheme = DiffScheme::PowerLaw;
@@ -40,12 +47,24 @@ struct ReynoldsOptions {
   /// Divergence: residual above this multiple of the initial residual.
   double divergence_factor = 1e12;
   bool throw_on_nonconvergence = true;
+  LinearSolverKind linear_solver = LinearSolverKind::Multigrid;
+  /// Multigrid settings; tolerance is the relative residual reduction of each linear step
+  /// (inexact Newton: 1e-6 keeps the outer convergence at least linear with factor 1e-6).
+  MultigridOptions multigrid = default_multigrid();
+  static MultigridOptions default_multigrid() {
+    MultigridOptions m;
+    m.tolerance = 1e-6;
+    m.max_cycles = 60;
+    return m;
+  }
 };
 
 struct SolveStats {
   int iterations = 0;        ///< nonlinear iterations (linear solves)
   int linear_cycles = 0;     ///< total multigrid cycles (direct: 1 per solve)
   int backtracks = 0;        ///< line-search halvings in all
+  int direct_fallbacks = 0;  ///< steps done by SparseLU after the multigrid failed on one
+  std::vector<double> linear_factors;  ///< multigrid convergence factor of each step
   /// 2-norm of the nondimensional residual (flux units) per iterate; deterministic (row sums
   /// added in a fixed order), so the same for any number of threads.
   std::vector<double> residual_history;
@@ -76,8 +95,8 @@ class ReynoldsSolver {
   void setup(const Grid& grid, FlowFactor ff, BearingNumbers bn, double reference_height_m,
              ReynoldsOptions opt = {});
 
-  /// Replaces the linear solver (e.g. the multigrid). The function must solve the Stencil5
-  /// for the delta (x = 0 on entry) and return what it did.
+  /// Replaces the built-in linear solvers (options().linear_solver) by any function. It must
+  /// solve the Stencil5 for the delta (x = 0 on entry) and return what it did.
   void set_linear_solver(LinearSolverFn fn) { linear_ = std::move(fn); }
 
   /// Steady solve. Spacings in metres: h_cv (nx, ny), h_xface (nx+1, ny), h_yface (nx, ny+1).
@@ -113,12 +132,15 @@ class ReynoldsSolver {
   double hm_ = 1.0;
   int nx_ = 0, ny_ = 0;
   double residual_l2() const;  ///< 2-norm of R_ (deterministic)
+  LinearSolveReport linear_solve(SolveStats& st);  ///< A_ dP_ = b with the configured solver
 
   View2D len_x_, geo_x_, len_y_, geo_y_, area_, sold_, R_, dP_, Ptrial_;
   View1D rows_;
   HostView1D h_rows_;
   Stencil5 A_;
   DirectSolver direct_;
+  bool direct_ready_ = false;
+  Multigrid mg_;
   LinearSolverFn linear_;
 };
 

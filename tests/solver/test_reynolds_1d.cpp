@@ -294,6 +294,7 @@ NumResult solve_strip(const Strip& st, SlipModel slip, double lambda, DiffScheme
   opt.method = method;
   opt.y_boundary = YBoundary::ZeroFlux;
   opt.max_iterations = 400;
+  opt.linear_solver = LinearSolverKind::Direct;  // three rows: the 1-D mode needs no multigrid
   ReynoldsSolver s;
   s.setup(st.grid, make_flow_factor(slip, kKappa), uniform_bearing_numbers(st.grid, lambda, 0.0, 0.0),
           kHm, opt);
@@ -445,6 +446,7 @@ void continuum_limit() {
   auto solve = [&](SlipModel m, double kappa) {
     ReynoldsOptions opt;
     opt.y_boundary = YBoundary::ZeroFlux;
+    opt.linear_solver = LinearSolverKind::Direct;
     ReynoldsSolver rs;
     rs.setup(st.grid, make_flow_factor(m, kappa), uniform_bearing_numbers(st.grid, 50.0, 0.0, 0.0),
              kHm, opt);

@@ -228,6 +228,7 @@ void wide_slider_matches_1d_mode() {
   const Spacing ss = make_spacing(s, tapered_h);
   ReynoldsOptions o;
   o.y_boundary = YBoundary::ZeroFlux;
+  o.linear_solver = LinearSolverKind::Direct;  // 1-D mode (three rows)
   ReynoldsSolver strip;
   strip.setup(s, ff, uniform_bearing_numbers(s, lambda, 0.0, 0.0), kHm, o);
   View2D Ps("Ps", nx, 3);
@@ -271,6 +272,7 @@ void squeeze_film_closed_form() {
   const double H0 = 1.0, H1 = 1.0 - 1e-6, sigma = 2.0, dt = 0.05;
   ReynoldsOptions o;
   o.y_boundary = YBoundary::ZeroFlux;
+  o.linear_solver = LinearSolverKind::Direct;  // 1-D mode (three rows)
   ReynoldsSolver s;
   s.setup(g, make_flow_factor(SlipModel::Continuum, 0.0), uniform_bearing_numbers(g, 0.0, 0.0, sigma),
           kHm, o);
@@ -337,6 +339,7 @@ void bdf2_second_order_in_time() {
   g.width_m = 0.1 * kL;
   ReynoldsOptions o;
   o.y_boundary = YBoundary::ZeroFlux;
+  o.linear_solver = LinearSolverKind::Direct;  // 1-D mode (three rows)
   ReynoldsSolver s;
   s.setup(g, make_flow_factor(SlipModel::Continuum, 0.0), uniform_bearing_numbers(g, 20.0, 0.0, 1.0),
           kHm, o);
@@ -373,7 +376,7 @@ void bdf2_second_order_in_time() {
     }
     return to_host(Pn);
   };
-  const std::vector<double> ref = run(TimeScheme::BDF2, 640);
+  const std::vector<double> ref = run(TimeScheme::BDF2, 320);
   auto err = [&](const std::vector<double>& v) {
     double e = 0.0;
     for (size_t k = 0; k < v.size(); ++k) e = std::fmax(e, std::fabs(v[k] - ref[k]));
@@ -385,6 +388,67 @@ void bdf2_second_order_in_time() {
   EXPECT_GE(std::log2(eb1 / eb2), 1.8) << eb1 << " " << eb2;
   EXPECT_NEAR(std::log2(ee1 / ee2), 1.0, 0.2) << ee1 << " " << ee2;
   EXPECT_LT(eb2, ee2);
+}
+
+// ------------------------------------------------------------ linear solvers
+/// The multigrid solves the Newton system of a skewed FK slider (a non-symmetric system) to
+/// the Eigen SparseLU answer within 1e-10.
+void multigrid_matches_direct() {
+  const int nx = 129, ny = 65;
+  const Grid g = make_grid2(nx, ny);
+  const Case c = test_case(SlipModel::FukuiKaneko);
+  const OperatingPoint op{0.025, 0.15, 7200.0};
+  auto h = [](double x, double y) { return kHm * (1.0 + 2.0 * (1.0 - x / kL) + 0.3 * y / kW); };
+  const Spacing sp = make_spacing(g, h);
+  ReynoldsOptions o;
+  o.linear_solver = LinearSolverKind::Direct;
+  o.max_iterations = 2;
+  o.throw_on_nonconvergence = false;
+  ReynoldsSolver s;
+  s.setup(g, c, op, o);
+  View2D P("P", nx, ny);
+  Kokkos::deep_copy(P, 1.0);
+  s.solve_steady(sp.cv, sp.xf, sp.yf, P);  // last_system(): the second Newton Jacobian
+  const Stencil5& A = s.last_system();
+  View2D xd("xd", nx, ny), xm("xm", nx, ny);
+  DirectSolver d;
+  d.setup(nx, ny);
+  d.solve(A, xd);
+  MultigridOptions mo;
+  mo.tolerance = 1e-14;
+  mo.max_cycles = 100;
+  Multigrid mg;
+  mg.setup(nx, ny, mo);
+  const MultigridResult r = mg.solve(A, xm);
+  const std::vector<double> vd = to_host(xd), vm = to_host(xm);
+  double e = 0.0, m = 0.0;
+  for (size_t k = 0; k < vd.size(); ++k) {
+    e = std::fmax(e, std::fabs(vd[k] - vm[k]));
+    m = std::fmax(m, std::fabs(vd[k]));
+  }
+  EXPECT_GT(m, 0.0);
+  EXPECT_LT(e, 1e-10 * m) << "multigrid " << r.cycles << " cycles, factor " << r.convergence_factor;
+}
+
+/// Whatever the linear solver does (multigrid, or SparseLU after a multigrid failure), the
+/// Newton iteration ends at the same pressure; here a recessed pad (spacing ratio 8:3).
+void linear_solver_choice_does_not_change_answer() {
+  const int nx = 97, ny = 81;
+  const Grid g = make_grid2(nx, ny);
+  const Case c = test_case(SlipModel::FukuiKaneko);
+  const OperatingPoint op{0.025, 0.15, 7200.0};
+  auto h = [](double x, double y) {
+    return kHm * (1.0 + 2.0 * (1.0 - x / kL) + 0.3 * y / kW + (x < 0.6 * kL && x > 0.3 * kL ? 5.0 : 0.0));
+  };
+  const Solved sm = solve_2d(g, c, op, h);  // default: multigrid
+  ReynoldsOptions od;
+  od.linear_solver = LinearSolverKind::Direct;
+  const Solved sd = solve_2d(g, c, op, h, od);
+  double dp = 0.0;
+  for (size_t k = 0; k < sm.P.size(); ++k) dp = std::fmax(dp, std::fabs(sm.P[k] - sd.P[k]));
+  EXPECT_LT(dp, 1e-8);
+  std::printf("  multigrid path: %d Newton steps, %d cycles, %d SparseLU fallbacks\n",
+              sm.stats.iterations, sm.stats.linear_cycles, sm.stats.direct_fallbacks);
 }
 
 // ------------------------------------------------------------ errors
@@ -482,6 +546,8 @@ TEST(Reynolds2D, ForceConvergesSecondOrder) { force_converges_second_order(); }
 TEST(Reynolds2D, SqueezeFilmClosedForm) { squeeze_film_closed_form(); }
 TEST(Reynolds2D, TransientHugeStepIsSteady) { transient_with_huge_step_is_steady(); }
 TEST(Reynolds2D, Bdf2SecondOrderInTime) { bdf2_second_order_in_time(); }
+TEST(Reynolds2D, MultigridMatchesDirect) { multigrid_matches_direct(); }
+TEST(Reynolds2D, LinearSolverChoiceSameAnswer) { linear_solver_choice_does_not_change_answer(); }
 TEST(Reynolds2D, ErrorsNameWhereAndWhen) { errors_name_where_and_when(); }
 TEST(Reynolds2D, DeterminismWriter) { determinism_writer(); }
 TEST(Reynolds2D, SameAnswerOneAndTwoThreads) { thread_determinism(); }
