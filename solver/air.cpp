@@ -14,15 +14,15 @@ constexpr double kSeaLevelPressure_Pa = 101325.0;
 constexpr double kSeaLevelTemperature_K = 288.15;
 constexpr double kLapseRate_K_per_m = 0.0065;
 constexpr double kGravity = 9.80665;
-constexpr double kMolarMassAir = 0.0289644;      // kg/mol (1976 standard)
-constexpr double kGasConstant1976 = 8.3144598;   // J/(mol K), the standard's value
+constexpr double kMolarMassAir = 0.0289644;     // kg/mol (1976 standard)
+constexpr double kGasConstant1976 = 8.3144598;  // J/(mol K), the standard's value
 // Sutherland's law for air.
 constexpr double kSutherlandB = 1.458e-6;  // kg/(m s K^0.5)
 constexpr double kSutherlandS = 110.4;     // K
 // Hard-sphere mean free path lambda = R T / (sqrt(2) pi d^2 N_A p). R = 8.314 J/(mol K) (four
 // digits) reproduces CML Air's 68.63 nm at 25 C; the exact SI value 8.314462618 would give 68.636.
-constexpr double kGasConstant = 8.314;        // J/(mol K)
-constexpr double kAvogadro = 6.02214076e23;   // 1/mol
+constexpr double kGasConstant = 8.314;           // J/(mol K)
+constexpr double kAvogadro = 6.02214076e23;      // 1/mol
 constexpr double kMolecularDiameter = 3.65e-10;  // m
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace

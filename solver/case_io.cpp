@@ -1,4 +1,6 @@
 // load_case dispatch and the small helpers the case readers share (solver/case_internal.hpp).
+#include "solver/case_io.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +10,6 @@
 #include <sstream>
 
 #include "solver/case_internal.hpp"
-#include "solver/case_io.hpp"
 #include "solver/error.hpp"
 
 namespace liftoff {
@@ -37,7 +38,8 @@ FieldOrigin FieldOrigins::find(const std::string& path, const std::string& defau
 }
 
 void FieldOrigins::erase_prefix(const std::string& prefix) {
-  for (auto it = map_.lower_bound(prefix); it != map_.end() && it->first.compare(0, prefix.size(), prefix) == 0;)
+  for (auto it = map_.lower_bound(prefix);
+       it != map_.end() && it->first.compare(0, prefix.size(), prefix) == 0;)
     it = map_.erase(it);
 }
 
@@ -188,7 +190,8 @@ std::string read_text_file(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(path, 0, "", "is not a regular file");
   const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > (64u << 20)) throw InputError(path, 0, "", "is larger than 64 MiB: not a case file");
+  if (!ec && size > (64u << 20))
+    throw InputError(path, 0, "", "is larger than 64 MiB: not a case file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   std::ostringstream ss;

@@ -1,5 +1,7 @@
 // Native TOML cases (docs/case-format.md): reader with strict keys and exact unit conversion,
 // and a writer whose output reads back to the identical Case.
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +10,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "solver/case_internal.hpp"
 #include "solver/case_io.hpp"
@@ -39,20 +40,32 @@ constexpr Unit kUNM{-6, 1.0, "uN m"};
 constexpr Unit kGPA{9, 1.0, "GPa"};
 constexpr Unit kPER_UM2{12, 1.0, "1/um^2"};
 
-std::string idx(const std::string& base, size_t k) { return base + "[" + std::to_string(k + 1) + "]"; }
+std::string idx(const std::string& base, size_t k) {
+  return base + "[" + std::to_string(k + 1) + "]";
+}
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -90,7 +103,9 @@ class Section {
   bool present() const { return t_ != nullptr; }
   const std::string& path() const { return path_; }
   int line() const { return t_ ? d_->line_of(*t_) : 0; }
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string field(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
 
   bool has(const std::string& key) {
     known_.insert(key);
@@ -101,8 +116,8 @@ class Section {
     return t_ ? t_->get(key) : nullptr;
   }
   [[noreturn]] void missing(const std::string& key) const {
-    d_->fail(line(), field(key), "required field missing" +
-                                     (path_.empty() ? std::string() : " in [" + path_ + "]"));
+    d_->fail(line(), field(key),
+             "required field missing" + (path_.empty() ? std::string() : " in [" + path_ + "]"));
   }
 
   /// A number in `unit`, converted to SI from its text as written.
@@ -120,7 +135,8 @@ class Section {
     std::string tok = d_->token_of(n);
     double check = 0.0, v = 0.0;
     bool ok = !tok.empty() && detail::parse_decimal_scaled(tok, 0, check) &&
-              std::fabs(check - nv) <= 1e-15 * std::fabs(nv) && detail::parse_decimal_scaled(tok, u.shift, v);
+              std::fabs(check - nv) <= 1e-15 * std::fabs(nv) &&
+              detail::parse_decimal_scaled(tok, u.shift, v);
     if (!ok) {  // not a plain decimal (hex integer, ...): go through the parsed value
       char buf[40];
       std::snprintf(buf, sizeof buf, "%.17g", nv);
@@ -140,7 +156,9 @@ class Section {
     record(key, *n, d_->token_of(*n));
     return v;
   }
-  double number_or(const std::string& key, Unit u, double def) { return number(key, u).value_or(def); }
+  double number_or(const std::string& key, Unit u, double def) {
+    return number(key, u).value_or(def);
+  }
   double required(const std::string& key, Unit u = kSI) {
     auto v = number(key, u);
     if (!v) missing(key);
@@ -162,7 +180,8 @@ class Section {
       out.push_back(number_of(*n, field(key), u));
       record(key, *n, d_->token_of(*n));
     } else {
-      d_->fail(d_->line_of(*n), field(key), std::string("expected an array of numbers, got ") + type_name(*n));
+      d_->fail(d_->line_of(*n), field(key),
+               std::string("expected an array of numbers, got ") + type_name(*n));
     }
     return out;
   }
@@ -170,12 +189,15 @@ class Section {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
     auto i = n->as_integer();
-    if (!i) d_->fail(d_->line_of(*n), field(key), std::string("expected an integer, got ") + type_name(*n) +
-                                                      " '" + d_->token_of(*n) + "'");
+    if (!i)
+      d_->fail(
+          d_->line_of(*n), field(key),
+          std::string("expected an integer, got ") + type_name(*n) + " '" + d_->token_of(*n) + "'");
     long long v = i->get();
     if (v < lo || v > hi)
-      d_->fail(d_->line_of(*n), field(key), "must lie in [" + std::to_string(lo) + ", " +
-                                                std::to_string(hi) + "], got " + std::to_string(v));
+      d_->fail(d_->line_of(*n), field(key),
+               "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                   std::to_string(v));
     record(key, *n, d_->token_of(*n));
     return v;
   }
@@ -183,7 +205,9 @@ class Section {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
     auto b = n->as_boolean();
-    if (!b) d_->fail(d_->line_of(*n), field(key), std::string("expected true or false, got ") + type_name(*n));
+    if (!b)
+      d_->fail(d_->line_of(*n), field(key),
+               std::string("expected true or false, got ") + type_name(*n));
     record(key, *n, b->get() ? "true" : "false");
     return b->get();
   }
@@ -191,7 +215,8 @@ class Section {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
     auto s = n->as_string();
-    if (!s) d_->fail(d_->line_of(*n), field(key), std::string("expected a string, got ") + type_name(*n));
+    if (!s)
+      d_->fail(d_->line_of(*n), field(key), std::string("expected a string, got ") + type_name(*n));
     record(key, *n, s->get());
     return s->get();
   }
@@ -202,14 +227,17 @@ class Section {
     for (auto& [name, v] : options)
       if (*s == name) return v;
     std::string list;
-    for (auto& [name, v] : options) list += std::string(list.empty() ? "" : ", ") + "\"" + name + "\"";
-    d_->fail(d_->line_of(*node(key)), field(key), "unknown value \"" + *s + "\" (allowed: " + list + ")");
+    for (auto& [name, v] : options)
+      list += std::string(list.empty() ? "" : ", ") + "\"" + name + "\"";
+    d_->fail(d_->line_of(*node(key)), field(key),
+             "unknown value \"" + *s + "\" (allowed: " + list + ")");
   }
   /// A sub-table (absent: a Section that is not present()).
   Section table(const std::string& key) {
     const toml::node* n = node(key);
     if (n && !n->is_table())
-      d_->fail(d_->line_of(*n), field(key), std::string("expected a table [") + field(key) + "], got " + type_name(*n));
+      d_->fail(d_->line_of(*n), field(key),
+               std::string("expected a table [") + field(key) + "], got " + type_name(*n));
     if (n) d_->origins->set(field(key), FieldOrigin{d_->file, d_->line_of(*n), field(key), ""});
     return Section(d_, n ? n->as_table() : nullptr, field(key));
   }
@@ -219,20 +247,24 @@ class Section {
     if (!n) return std::nullopt;
     auto a = n->as_array();
     if (!a || !a->is_array_of_tables())
-      d_->fail(d_->line_of(*n), field(key), std::string("expected an array of tables [[") + field(key) +
-                                                "]], got " + type_name(*n));
+      d_->fail(
+          d_->line_of(*n), field(key),
+          std::string("expected an array of tables [[") + field(key) + "]], got " + type_name(*n));
     std::vector<Section> out;
     for (size_t k = 0; k < a->size(); ++k) {
       const toml::table* t = a->get(k)->as_table();
       out.emplace_back(d_, t, idx(field(key), k));
-      d_->origins->set(idx(field(key), k), FieldOrigin{d_->file, d_->line_of(*t), idx(field(key), k), ""});
+      d_->origins->set(idx(field(key), k),
+                       FieldOrigin{d_->file, d_->line_of(*t), idx(field(key), k), ""});
     }
     return out;
   }
   void set_origin(const std::string& key, const toml::node& n, const std::string& text) const {
     d_->origins->set(field(key), FieldOrigin{d_->file, d_->line_of(n), field(key), text});
   }
-  void record(const std::string& key, const toml::node& n, const std::string& text) const { set_origin(key, n, text); }
+  void record(const std::string& key, const toml::node& n, const std::string& text) const {
+    set_origin(key, n, text);
+  }
 
   /// Rejects every key that no reader asked for, at its line, naming its dotted path.
   void finish() const {
@@ -274,8 +306,10 @@ void read_slider(Section& s, Slider& sl, Doc& doc) {
   }
   const bool imported = !sl.rails.empty();
   auto length = [&](const char* key, Unit u, double& dst, bool required) {
-    if (auto v = s.number(key, u)) dst = *v;
-    else if (required && !imported) s.missing(key);
+    if (auto v = s.number(key, u))
+      dst = *v;
+    else if (required && !imported)
+      s.missing(key);
   };
   length("length_mm", kMM, sl.length_m, true);
   length("width_mm", kMM, sl.width_m, true);
@@ -299,12 +333,16 @@ void read_slider(Section& s, Slider& sl, Doc& doc) {
       doc.origins->set(t.path(), FieldOrigin{doc.file, t.line(), t.path(), ""});
       Rail r;
       r.name = t.string("name").value_or("rail" + std::to_string(k + 1));
-      r.type = t.choice<RailType>("type", {{"step", RailType::Step}, {"plane", RailType::Plane}}, RailType::Step);
+      r.type = t.choice<RailType>("type", {{"step", RailType::Step}, {"plane", RailType::Plane}},
+                                  RailType::Step);
       if (r.type == RailType::Step) {
         r.depth_m = t.required("depth_um", kUM);
-        if (t.has("depths_um")) doc.fail(t.line(), t.field("depths_um"), "a step rail takes depth_um, not depths_um");
+        if (t.has("depths_um"))
+          doc.fail(t.line(), t.field("depths_um"), "a step rail takes depth_um, not depths_um");
       } else {
-        if (t.has("depth_um")) doc.fail(t.line(), t.field("depth_um"), "a plane rail takes depths_um = [d1, d2, d3], not depth_um");
+        if (t.has("depth_um"))
+          doc.fail(t.line(), t.field("depth_um"),
+                   "a plane rail takes depths_um = [d1, d2, d3], not depth_um");
         auto d = t.numbers("depths_um", kUM, false);
         if (!d) t.missing("depths_um");
         if (d->size() != 3)
@@ -315,29 +353,37 @@ void read_slider(Section& s, Slider& sl, Doc& doc) {
       const toml::node* vn = t.node("vertices_mm");
       if (!vn) t.missing("vertices_mm");
       const toml::array* va = vn->as_array();
-      if (!va) doc.fail(doc.line_of(*vn), t.field("vertices_mm"), std::string("expected [[x, y], ...], got ") + type_name(*vn));
+      if (!va)
+        doc.fail(doc.line_of(*vn), t.field("vertices_mm"),
+                 std::string("expected [[x, y], ...], got ") + type_name(*vn));
       t.record("vertices_mm", *vn, "");
       for (size_t v = 0; v < va->size(); ++v) {
         const toml::node& e = *va->get(v);
         const std::string f = idx(t.field("vertices_mm"), v);
         const toml::array* xy = e.as_array();
         if (!xy || xy->size() != 2)
-          doc.fail(doc.line_of(e), f, "a vertex is [x, y], got " +
-                                          (xy ? std::to_string(xy->size()) + " values" : std::string(type_name(e))));
+          doc.fail(doc.line_of(e), f,
+                   "a vertex is [x, y], got " +
+                       (xy ? std::to_string(xy->size()) + " values" : std::string(type_name(e))));
         Vec2 p{t.number_of(*xy->get(0), f + ".x", kMM), t.number_of(*xy->get(1), f + ".y", kMM)};
         r.vertices_m.push_back(p);
         t.set_origin(idx("vertices_mm", v), e, "");
       }
       if (const toml::node* en = t.node("edge_walls")) {
         const toml::array* ea = en->as_array();
-        if (!ea) doc.fail(doc.line_of(*en), t.field("edge_walls"), std::string("expected an array of integers, got ") + type_name(*en));
+        if (!ea)
+          doc.fail(doc.line_of(*en), t.field("edge_walls"),
+                   std::string("expected an array of integers, got ") + type_name(*en));
         t.record("edge_walls", *en, "");
         for (size_t v = 0; v < ea->size(); ++v) {
           const toml::node& e = *ea->get(v);
           auto i = e.as_integer();
-          if (!i) doc.fail(doc.line_of(e), idx(t.field("edge_walls"), v), std::string("expected an integer, got ") + type_name(e));
+          if (!i)
+            doc.fail(doc.line_of(e), idx(t.field("edge_walls"), v),
+                     std::string("expected an integer, got ") + type_name(e));
           if (i->get() < 0 || i->get() > 100000)
-            doc.fail(doc.line_of(e), idx(t.field("edge_walls"), v), "must lie in [0, number of walls], got " + std::to_string(i->get()));
+            doc.fail(doc.line_of(e), idx(t.field("edge_walls"), v),
+                     "must lie in [0, number of walls], got " + std::to_string(i->get()));
           r.edge_wall.push_back(static_cast<int>(i->get()));
           t.set_origin(idx("edge_walls", v), e, std::to_string(i->get()));
         }
@@ -383,16 +429,21 @@ void read_disk(Section& s, Disk& d) {
   auto r = s.numbers("radius_mm", kMM, true);
   if (!r) s.missing("radius_mm");
   d.radius_m = *r;
-  if (auto k = s.numbers("skew_deg", kDEG, true)) d.skew_rad = *k;
-  else d.skew_rad.assign(d.radius_m.size(), 0.0);
+  if (auto k = s.numbers("skew_deg", kDEG, true))
+    d.skew_rad = *k;
+  else
+    d.skew_rad.assign(d.radius_m.size(), 0.0);
   auto rpm = s.numbers("rpm", kSI, true);
   if (!rpm) s.missing("rpm");
   d.rpm = *rpm;
   Section su = s.table("spinup");
   if (su.present()) {
     SpinUp& u = d.spinup;
-    u.kind = su.choice<SpinUp::Kind>("kind", {{"ramp", SpinUp::Kind::Ramp}, {"table", SpinUp::Kind::Table},
-                                              {"exponential", SpinUp::Kind::Exponential}}, SpinUp::Kind::Ramp);
+    u.kind = su.choice<SpinUp::Kind>("kind",
+                                     {{"ramp", SpinUp::Kind::Ramp},
+                                      {"table", SpinUp::Kind::Table},
+                                      {"exponential", SpinUp::Kind::Exponential}},
+                                     SpinUp::Kind::Ramp);
     u.acceleration_rpm_per_s = su.number_or("acceleration_rpm_per_s", kSI, 0.0);
     u.final_rpm = su.number_or("final_rpm", kSI, 0.0);
     u.time_constant_s = su.number_or("time_constant_s", kSI, 0.0);
@@ -416,16 +467,21 @@ void read_air(Section& s, Air& a, Doc& doc) {
     if (!(a.temperature_C > -100.0 && a.temperature_C < 500.0))
       doc.fail(s.line(), s.field("temperature_C"), "must lie in [-100, 500] C for standard air");
     if (a.altitude_m.empty() || !(a.altitude_m[0] > -4999.0 && a.altitude_m[0] <= 11000.0))
-      doc.fail(s.line(), s.field("altitude_m"), "must lie in [-4999, 11000] m (standard-atmosphere troposphere)");
+      doc.fail(s.line(), s.field("altitude_m"),
+               "must lie in [-4999, 11000] m (standard-atmosphere troposphere)");
     apply_standard_air(a, a.altitude_m[0]);
   } else {
     a.ambient_pressure_Pa = s.number_or("ambient_pressure_Pa", kSI, a.ambient_pressure_Pa);
     a.viscosity_Pa_s = s.number_or("viscosity_Pa_s", kSI, a.viscosity_Pa_s);
     a.mean_free_path_m = s.number_or("mean_free_path_nm", kNM, a.mean_free_path_m);
   }
-  a.slip = s.choice<SlipModel>("slip", {{"continuum", SlipModel::Continuum}, {"first-order", SlipModel::FirstOrder},
-                                        {"second-order", SlipModel::SecondOrder}, {"fukui-kaneko", SlipModel::FukuiKaneko},
-                                        {"polynomial", SlipModel::UserPolynomial}}, a.slip);
+  a.slip = s.choice<SlipModel>("slip",
+                               {{"continuum", SlipModel::Continuum},
+                                {"first-order", SlipModel::FirstOrder},
+                                {"second-order", SlipModel::SecondOrder},
+                                {"fukui-kaneko", SlipModel::FukuiKaneko},
+                                {"polynomial", SlipModel::UserPolynomial}},
+                               a.slip);
   a.accommodation = s.number_or("accommodation", kSI, a.accommodation);
   a.user_beta = s.number_or("beta", kSI, a.user_beta);
   a.user_gamma = s.number_or("gamma", kSI, a.user_gamma);
@@ -453,9 +509,11 @@ void read_suspension(Section& s, Suspension& u) {
 }
 
 void read_contact(Section& s, Contact& c) {
-  c.model = s.choice<ContactModel>("model", {{"none", ContactModel::None},
-                                             {"greenwood-williamson", ContactModel::GreenwoodWilliamson},
-                                             {"ceb", ContactModel::ChangEtsionBogy}}, ContactModel::None);
+  c.model = s.choice<ContactModel>("model",
+                                   {{"none", ContactModel::None},
+                                    {"greenwood-williamson", ContactModel::GreenwoodWilliamson},
+                                    {"ceb", ContactModel::ChangEtsionBogy}},
+                                   ContactModel::None);
   c.sigma_m = s.number_or("sigma_nm", kNM, 0.0);
   c.density_per_m2 = s.number_or("density_per_um2", kPER_UM2, 0.0);
   c.asperity_radius_m = s.number_or("asperity_radius_nm", kNM, 0.0);
@@ -475,7 +533,11 @@ void read_sections(Section& g, const char* key, std::vector<GridSection>& out) {
     for (auto& t : *ts) {
       GridSection sec;
       sec.end_m = t.required("end_mm", kMM);
-      sec.end_index = static_cast<int>(*[&] { auto v = t.integer("end_index", 0, 1 << 24); if (!v) t.missing("end_index"); return v; }());
+      sec.end_index = static_cast<int>(*[&] {
+        auto v = t.integer("end_index", 0, 1 << 24);
+        if (!v) t.missing("end_index");
+        return v;
+      }());
       sec.ratio = t.number_or("ratio", kSI, 1.0);
       t.finish();
       out.push_back(sec);
@@ -499,16 +561,21 @@ void read_numerics(Section& s, Numerics& n) {
   GridSpec& g = n.grid;
   g.nx = static_cast<int>(s.integer("nx", 5, 1 << 20).value_or(g.nx));
   g.ny = static_cast<int>(s.integer("ny", 5, 1 << 20).value_or(g.ny));
-  n.scheme = s.choice<DiffScheme>("scheme", {{"upwind", DiffScheme::Upwind}, {"hybrid", DiffScheme::Hybrid},
-                                             {"power-law", DiffScheme::PowerLaw}, {"central", DiffScheme::Central},
-                                             {"exponential", DiffScheme::Exponential}}, n.scheme);
+  n.scheme = s.choice<DiffScheme>("scheme",
+                                  {{"upwind", DiffScheme::Upwind},
+                                   {"hybrid", DiffScheme::Hybrid},
+                                   {"power-law", DiffScheme::PowerLaw},
+                                   {"central", DiffScheme::Central},
+                                   {"exponential", DiffScheme::Exponential}},
+                                  n.scheme);
   n.reynolds_tolerance = s.number_or("reynolds_tolerance", kSI, n.reynolds_tolerance);
   n.equilibrium_tolerance = s.number_or("equilibrium_tolerance", kSI, n.equilibrium_tolerance);
   n.multigrid_levels = static_cast<int>(s.integer("multigrid_levels", 0, 30).value_or(0));
   n.compute_stiffness = s.boolean("compute_stiffness").value_or(true);
   Section gs = s.table("grid");
   if (gs.present()) {
-    g.geometry_subsamples = static_cast<int>(gs.integer("subsamples", 1, 64).value_or(g.geometry_subsamples));
+    g.geometry_subsamples =
+        static_cast<int>(gs.integer("subsamples", 1, 64).value_or(g.geometry_subsamples));
     g.symmetric_y = gs.boolean("symmetric_y").value_or(false);
     g.adapt = gs.choice<int>("adapt", {{"none", 0}, {"first", 1}, {"every", 2}}, 0);
     g.difmax_x = gs.number_or("difmax_x", kSI, g.difmax_x);
@@ -601,7 +668,8 @@ Case parse_case_toml(const std::string& text, const std::string& file_label) {
   c.initial.pitch_rad = initial.number_or("pitch_urad", kURAD, c.initial.pitch_rad);
   c.initial.roll_rad = initial.number_or("roll_urad", kURAD, c.initial.roll_rad);
   initial.finish();
-  c.reference_height_m = top.number_or("reference_height_nm", kNM, std::max(c.initial.fly_height_m, 5e-9));
+  c.reference_height_m =
+      top.number_or("reference_height_nm", kNM, std::max(c.initial.fly_height_m, 5e-9));
   Section num = top.table("numerics");
   read_numerics(num, c.numerics);
   Section out = top.table("outputs");
@@ -628,11 +696,21 @@ std::string quote(const std::string& s) {
   std::string out = "\"";
   for (unsigned char ch : s) {
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (ch < 0x20 || ch == 0x7F) {
           char buf[8];
@@ -659,15 +737,22 @@ class Writer {
   void num(const char* key, double x, Unit u, const char* note = nullptr) {
     line(key, fmt(x, u), note);
   }
-  void nums(const char* key, const std::vector<double>& v, Unit u, bool scalar_if_one, const char* note = nullptr) {
+  void nums(const char* key, const std::vector<double>& v, Unit u, bool scalar_if_one,
+            const char* note = nullptr) {
     if (scalar_if_one && v.size() == 1) return num(key, v[0], u, note);
     std::string s = "[";
     for (size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + fmt(v[k], u);
     line(key, s + "]", note);
   }
-  void integer(const char* key, long long v, const char* note = nullptr) { line(key, std::to_string(v), note); }
-  void boolean(const char* key, bool v, const char* note = nullptr) { line(key, v ? "true" : "false", note); }
-  void str(const char* key, const std::string& v, const char* note = nullptr) { line(key, quote(v), note); }
+  void integer(const char* key, long long v, const char* note = nullptr) {
+    line(key, std::to_string(v), note);
+  }
+  void boolean(const char* key, bool v, const char* note = nullptr) {
+    line(key, v ? "true" : "false", note);
+  }
+  void str(const char* key, const std::string& v, const char* note = nullptr) {
+    line(key, quote(v), note);
+  }
   void raw(const std::string& s) { os_ << s; }
   std::string text() const { return os_.str(); }
 
@@ -697,7 +782,8 @@ std::string write_case_toml(const Case& c) {
   w.comment("liftoff case (docs/case-format.md). Units are in the key names.");
   if (!c.source_file.empty()) w.comment("written from " + c.source_file);
   w.str("name", c.name);
-  w.num("reference_height_nm", c.reference_height_m, kNM, "normalisation height of the Reynolds equation");
+  w.num("reference_height_nm", c.reference_height_m, kNM,
+        "normalisation height of the Reynolds equation");
 
   const Slider& s = c.slider;
   w.header("slider");
@@ -707,8 +793,14 @@ std::string write_case_toml(const Case& c) {
   w.num("mass_mg", s.mass_kg, kMG, "0: from the size, density 4300 kg/m^3");
   w.num("pitch_inertia_kg_m2", s.pitch_inertia_kg_m2, kSI, "0: uniform block");
   w.num("roll_inertia_kg_m2", s.roll_inertia_kg_m2, kSI, "0: uniform block");
-  if (s.cg_x_m >= 0) w.num("cg_x_mm", s.cg_x_m, kMM); else w.comment("cg_x_mm: geometric centre");
-  if (s.cg_y_m >= 0) w.num("cg_y_mm", s.cg_y_m, kMM); else w.comment("cg_y_mm: geometric centre");
+  if (s.cg_x_m >= 0)
+    w.num("cg_x_mm", s.cg_x_m, kMM);
+  else
+    w.comment("cg_x_mm: geometric centre");
+  if (s.cg_y_m >= 0)
+    w.num("cg_y_mm", s.cg_y_m, kMM);
+  else
+    w.comment("cg_y_mm: geometric centre");
   w.num("base_recess_um", s.base_recess_m, kUM);
   w.num("taper_length_um", s.taper_length_m, kUM);
   w.num("taper_angle_rad", s.taper_angle_rad, kSI);
@@ -723,15 +815,16 @@ std::string write_case_toml(const Case& c) {
       w.num("depth_um", r.depth_m, kUM);
     } else {
       w.str("type", "plane");
-      w.nums("depths_um", std::vector<double>(r.plane_depth_m.begin(), r.plane_depth_m.end()), kUM, false,
-             "at vertices 1, 2, 3");
+      w.nums("depths_um", std::vector<double>(r.plane_depth_m.begin(), r.plane_depth_m.end()), kUM,
+             false, "at vertices 1, 2, 3");
     }
     std::string v = "vertices_mm = [\n";
     for (const Vec2& p : r.vertices_m) v += "  [" + fmt(p.x, kMM) + ", " + fmt(p.y, kMM) + "],\n";
     w.raw(v + "]\n");
     if (!r.edge_wall.empty()) {
       std::string e = "edge_walls = [";
-      for (size_t k = 0; k < r.edge_wall.size(); ++k) e += (k ? ", " : "") + std::to_string(r.edge_wall[k]);
+      for (size_t k = 0; k < r.edge_wall.size(); ++k)
+        e += (k ? ", " : "") + std::to_string(r.edge_wall[k]);
       w.raw(e + "]  # wall profile of the edge from vertex k to k+1 (0 = sharp step)\n");
     }
   }
@@ -753,8 +846,9 @@ std::string write_case_toml(const Case& c) {
   w.nums("skew_deg", d.skew_rad, kDEG, true);
   w.nums("rpm", d.rpm, kSI, true);
   w.header("disk.spinup");
-  w.str("kind", name_of<SpinUp::Kind>(d.spinup.kind, {{"ramp", SpinUp::Kind::Ramp}, {"table", SpinUp::Kind::Table},
-                                                       {"exponential", SpinUp::Kind::Exponential}}));
+  w.str("kind", name_of<SpinUp::Kind>(d.spinup.kind, {{"ramp", SpinUp::Kind::Ramp},
+                                                      {"table", SpinUp::Kind::Table},
+                                                      {"exponential", SpinUp::Kind::Exponential}}));
   w.num("acceleration_rpm_per_s", d.spinup.acceleration_rpm_per_s, kSI);
   w.num("final_rpm", d.spinup.final_rpm, kSI);
   w.num("time_constant_s", d.spinup.time_constant_s, kSI);
@@ -768,15 +862,17 @@ std::string write_case_toml(const Case& c) {
   w.nums("altitude_m", a.altitude_m, kSI, true);
   if (a.standard_air) {
     w.comment("computed by standard_air: ambient_pressure_Pa = " + fmt(a.ambient_pressure_Pa, kSI) +
-              ", viscosity_Pa_s = " + fmt(a.viscosity_Pa_s, kSI) + ", mean_free_path_nm = " +
-              fmt(a.mean_free_path_m, kNM));
+              ", viscosity_Pa_s = " + fmt(a.viscosity_Pa_s, kSI) +
+              ", mean_free_path_nm = " + fmt(a.mean_free_path_m, kNM));
   } else {
     w.num("ambient_pressure_Pa", a.ambient_pressure_Pa, kSI);
     w.num("viscosity_Pa_s", a.viscosity_Pa_s, kSI);
     w.num("mean_free_path_nm", a.mean_free_path_m, kNM);
   }
-  w.str("slip", name_of<SlipModel>(a.slip, {{"continuum", SlipModel::Continuum}, {"first-order", SlipModel::FirstOrder},
-                                            {"second-order", SlipModel::SecondOrder}, {"fukui-kaneko", SlipModel::FukuiKaneko},
+  w.str("slip", name_of<SlipModel>(a.slip, {{"continuum", SlipModel::Continuum},
+                                            {"first-order", SlipModel::FirstOrder},
+                                            {"second-order", SlipModel::SecondOrder},
+                                            {"fukui-kaneko", SlipModel::FukuiKaneko},
                                             {"polynomial", SlipModel::UserPolynomial}}));
   w.num("accommodation", a.accommodation, kSI);
   w.num("beta", a.user_beta, kSI, "polynomial slip: Q = 1 + beta Kn + gamma Kn^2");
@@ -785,8 +881,14 @@ std::string write_case_toml(const Case& c) {
   const Suspension& u = c.suspension;
   w.header("suspension");
   w.num("preload_gf", u.preload_N, kGF);
-  if (u.load_x_m >= 0) w.num("load_x_mm", u.load_x_m, kMM); else w.comment("load_x_mm: geometric centre");
-  if (u.load_y_m >= 0) w.num("load_y_mm", u.load_y_m, kMM); else w.comment("load_y_mm: geometric centre");
+  if (u.load_x_m >= 0)
+    w.num("load_x_mm", u.load_x_m, kMM);
+  else
+    w.comment("load_x_mm: geometric centre");
+  if (u.load_y_m >= 0)
+    w.num("load_y_mm", u.load_y_m, kMM);
+  else
+    w.comment("load_y_mm: geometric centre");
   w.num("pitch_torque_uNm", u.pitch_torque_Nm, kUNM);
   w.num("roll_torque_uNm", u.roll_torque_Nm, kUNM);
   w.num("static_pitch_urad", u.static_pitch_rad, kURAD);
@@ -802,9 +904,10 @@ std::string write_case_toml(const Case& c) {
 
   const Contact& ct = c.contact;
   w.header("contact");
-  w.str("model", name_of<ContactModel>(ct.model, {{"none", ContactModel::None},
-                                                  {"greenwood-williamson", ContactModel::GreenwoodWilliamson},
-                                                  {"ceb", ContactModel::ChangEtsionBogy}}));
+  w.str("model", name_of<ContactModel>(ct.model,
+                                       {{"none", ContactModel::None},
+                                        {"greenwood-williamson", ContactModel::GreenwoodWilliamson},
+                                        {"ceb", ContactModel::ChangEtsionBogy}}));
   w.num("sigma_nm", ct.sigma_m, kNM);
   w.num("density_per_um2", ct.density_per_m2, kPER_UM2);
   w.num("asperity_radius_nm", ct.asperity_radius_m, kNM);
@@ -827,8 +930,10 @@ std::string write_case_toml(const Case& c) {
   w.header("numerics");
   w.integer("nx", g.nx);
   w.integer("ny", g.ny);
-  w.str("scheme", name_of<DiffScheme>(n.scheme, {{"upwind", DiffScheme::Upwind}, {"hybrid", DiffScheme::Hybrid},
-                                                 {"power-law", DiffScheme::PowerLaw}, {"central", DiffScheme::Central},
+  w.str("scheme", name_of<DiffScheme>(n.scheme, {{"upwind", DiffScheme::Upwind},
+                                                 {"hybrid", DiffScheme::Hybrid},
+                                                 {"power-law", DiffScheme::PowerLaw},
+                                                 {"central", DiffScheme::Central},
                                                  {"exponential", DiffScheme::Exponential}}));
   w.num("reynolds_tolerance", n.reynolds_tolerance, kSI);
   w.num("equilibrium_tolerance", n.equilibrium_tolerance, kSI);

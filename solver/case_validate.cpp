@@ -66,7 +66,9 @@ class Checker {
   const FieldOrigins& o_;
 };
 
-double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+double cross(Vec2 o, Vec2 a, Vec2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 int sgn(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 bool on_segment(Vec2 p, Vec2 a, Vec2 b) {
   return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
@@ -86,8 +88,7 @@ bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
 
 void check_polygon(const Checker& ck, const std::string& p, const std::vector<Vec2>& v) {
   const int n = static_cast<int>(v.size());
-  if (n < 3)
-    ck.fail(p, "a rail polygon needs at least 3 vertices, got " + std::to_string(n));
+  if (n < 3) ck.fail(p, "a rail polygon needs at least 3 vertices, got " + std::to_string(n));
   for (int k = 0; k < n; ++k)
     if (!std::isfinite(v[k].x) || !std::isfinite(v[k].y))
       ck.fail(p + "[" + std::to_string(k + 1) + "]", "vertex is not a finite number");
@@ -106,7 +107,8 @@ void check_polygon(const Checker& ck, const std::string& p, const std::vector<Ve
         Vec2 other_a = (b == a + 1) ? A : B, other_b = (b == a + 1) ? D : C;
         if (sgn(cross(shared, other_a, other_b)) == 0 &&
             (other_a.x - shared.x) * (other_b.x - shared.x) +
-                    (other_a.y - shared.y) * (other_b.y - shared.y) > 0)
+                    (other_a.y - shared.y) * (other_b.y - shared.y) >
+                0)
           ck.fail(p, "polygon folds back on itself at vertex " +
                          std::to_string((b == a + 1 ? a + 1 : 0) + 1));
         continue;
@@ -114,9 +116,9 @@ void check_polygon(const Checker& ck, const std::string& p, const std::vector<Ve
       if (segments_meet(A, B, C, D))
         ck.fail(p, "polygon is self-intersecting: edge " + std::to_string(a + 1) + "-" +
                        std::to_string((a + 1) % n + 1) + " meets edge " + std::to_string(b + 1) +
-                       "-" + std::to_string((b + 1) % n + 1) + " (vertices (" +
-                       num(A.x * 1e3) + ", " + num(A.y * 1e3) + ") mm ... (" + num(C.x * 1e3) +
-                       ", " + num(C.y * 1e3) + ") mm)");
+                       "-" + std::to_string((b + 1) % n + 1) + " (vertices (" + num(A.x * 1e3) +
+                       ", " + num(A.y * 1e3) + ") mm ... (" + num(C.x * 1e3) + ", " +
+                       num(C.y * 1e3) + ") mm)");
     }
   }
   double area2 = 0.0;
@@ -124,7 +126,9 @@ void check_polygon(const Checker& ck, const std::string& p, const std::vector<Ve
   if (area2 == 0.0) ck.fail(p, "polygon has zero area");
 }
 
-std::string idx(const std::string& base, size_t k) { return base + "[" + std::to_string(k + 1) + "]"; }
+std::string idx(const std::string& base, size_t k) {
+  return base + "[" + std::to_string(k + 1) + "]";
+}
 
 }  // namespace
 
@@ -138,10 +142,13 @@ void validate_slider(const Slider& s, const std::string& file, const FieldOrigin
   ck.non_negative("slider.roll_inertia_kg_m2", s.roll_inertia_kg_m2, "kg m^2");
   ck.finite("slider.cg_x_mm", s.cg_x_m, "m");
   ck.finite("slider.cg_y_mm", s.cg_y_m, "m");
-  if (s.cg_x_m > s.length_m) ck.fail("slider.cg_x_mm", "lies beyond the slider, " + ck.got("slider.cg_x_mm", s.cg_x_m, "m"));
-  if (s.cg_y_m > s.width_m) ck.fail("slider.cg_y_mm", "lies beyond the slider, " + ck.got("slider.cg_y_mm", s.cg_y_m, "m"));
+  if (s.cg_x_m > s.length_m)
+    ck.fail("slider.cg_x_mm", "lies beyond the slider, " + ck.got("slider.cg_x_mm", s.cg_x_m, "m"));
+  if (s.cg_y_m > s.width_m)
+    ck.fail("slider.cg_y_mm", "lies beyond the slider, " + ck.got("slider.cg_y_mm", s.cg_y_m, "m"));
   ck.non_negative("slider.base_recess_um", s.base_recess_m, "m");
-  ck.range("slider.taper_length_um", s.taper_length_m, 0.0, s.length_m, "m", "(0 .. slider length)");
+  ck.range("slider.taper_length_um", s.taper_length_m, 0.0, s.length_m, "m",
+           "(0 .. slider length)");
   ck.range("slider.taper_angle_rad", s.taper_angle_rad, 0.0, 0.1, "rad");
   ck.range("slider.crown_nm", s.crown_m, -10e-6, 10e-6, "m");
   ck.range("slider.camber_nm", s.camber_m, -10e-6, 10e-6, "m");
@@ -163,7 +170,8 @@ void validate_slider(const Slider& s, const std::string& file, const FieldOrigin
     if (rail.type == RailType::Step) {
       ck.non_negative(rp + ".depth_um", rail.depth_m, "m");
     } else {
-      for (int k = 0; k < 3; ++k) ck.non_negative(idx(rp + ".depths_um", k), rail.plane_depth_m[k], "m");
+      for (int k = 0; k < 3; ++k)
+        ck.non_negative(idx(rp + ".depths_um", k), rail.plane_depth_m[k], "m");
       const auto& v = rail.vertices_m;
       if (cross(v[0], v[1], v[2]) == 0.0)
         ck.fail(rp + ".vertices_mm", "a plane rail's first three vertices must not be colinear");
@@ -236,9 +244,10 @@ void validate_case(const Case& c, const FieldOrigins& o) {
     ck.fail("disk.skew_deg", "needs one skew per radius (" + std::to_string(d.radius_m.size()) +
                                  "), got " + std::to_string(d.skew_rad.size()));
   for (size_t k = 0; k < d.radius_m.size(); ++k) {
-    ck.positive(d.radius_m.size() > 1 ? idx("disk.radius_mm", k) : "disk.radius_mm", d.radius_m[k], "m");
-    ck.range(d.skew_rad.size() > 1 ? idx("disk.skew_deg", k) : "disk.skew_deg", d.skew_rad[k],
-             -1.5, 1.5, "rad", "(|skew| < 86 deg)");
+    ck.positive(d.radius_m.size() > 1 ? idx("disk.radius_mm", k) : "disk.radius_mm", d.radius_m[k],
+                "m");
+    ck.range(d.skew_rad.size() > 1 ? idx("disk.skew_deg", k) : "disk.skew_deg", d.skew_rad[k], -1.5,
+             1.5, "rad", "(|skew| < 86 deg)");
   }
   for (size_t k = 0; k < d.rpm.size(); ++k)
     ck.range(d.rpm.size() > 1 ? idx("disk.rpm", k) : "disk.rpm", d.rpm[k], 1e-6, 1e6, "rpm");
@@ -264,8 +273,8 @@ void validate_case(const Case& c, const FieldOrigins& o) {
   ck.range("air.temperature_C", a.temperature_C, -100.0, 500.0, "C");
   if (a.altitude_m.empty()) ck.fail("air.altitude_m", "at least one altitude is required");
   for (size_t k = 0; k < a.altitude_m.size(); ++k)
-    ck.range(a.altitude_m.size() > 1 ? idx("air.altitude_m", k) : "air.altitude_m",
-             a.altitude_m[k], -4999.0, 11000.0, "m", "(standard-atmosphere troposphere)");
+    ck.range(a.altitude_m.size() > 1 ? idx("air.altitude_m", k) : "air.altitude_m", a.altitude_m[k],
+             -4999.0, 11000.0, "m", "(standard-atmosphere troposphere)");
   ck.positive("air.ambient_pressure_Pa", a.ambient_pressure_Pa, "Pa");
   ck.positive("air.viscosity_Pa_s", a.viscosity_Pa_s, "Pa s");
   ck.positive("air.mean_free_path_nm", a.mean_free_path_m, "m");
@@ -282,19 +291,24 @@ void validate_case(const Case& c, const FieldOrigins& o) {
   ck.finite("suspension.load_x_mm", su2.load_x_m, "m");
   ck.finite("suspension.load_y_mm", su2.load_y_m, "m");
   if (su2.load_x_m > s.length_m)
-    ck.fail("suspension.load_x_mm", "load point lies beyond the slider, " + ck.got("suspension.load_x_mm", su2.load_x_m, "m"));
+    ck.fail("suspension.load_x_mm", "load point lies beyond the slider, " +
+                                        ck.got("suspension.load_x_mm", su2.load_x_m, "m"));
   if (su2.load_y_m > s.width_m)
-    ck.fail("suspension.load_y_mm", "load point lies beyond the slider, " + ck.got("suspension.load_y_mm", su2.load_y_m, "m"));
+    ck.fail("suspension.load_y_mm", "load point lies beyond the slider, " +
+                                        ck.got("suspension.load_y_mm", su2.load_y_m, "m"));
   ck.finite("suspension.pitch_torque_uNm", su2.pitch_torque_Nm, "N m");
   ck.finite("suspension.roll_torque_uNm", su2.roll_torque_Nm, "N m");
   ck.range("suspension.static_pitch_urad", su2.static_pitch_rad, -0.1, 0.1, "rad");
   ck.range("suspension.static_roll_urad", su2.static_roll_rad, -0.1, 0.1, "rad");
   ck.non_negative("suspension.vertical_stiffness_N_per_m", su2.vertical_stiffness_N_per_m, "N/m");
-  ck.non_negative("suspension.pitch_stiffness_Nm_per_rad", su2.pitch_stiffness_Nm_per_rad, "N m/rad");
+  ck.non_negative("suspension.pitch_stiffness_Nm_per_rad", su2.pitch_stiffness_Nm_per_rad,
+                  "N m/rad");
   ck.non_negative("suspension.roll_stiffness_Nm_per_rad", su2.roll_stiffness_Nm_per_rad, "N m/rad");
   ck.non_negative("suspension.vertical_damping_N_s_per_m", su2.vertical_damping_N_s_per_m, "N s/m");
-  ck.non_negative("suspension.pitch_damping_Nm_s_per_rad", su2.pitch_damping_Nm_s_per_rad, "N m s/rad");
-  ck.non_negative("suspension.roll_damping_Nm_s_per_rad", su2.roll_damping_Nm_s_per_rad, "N m s/rad");
+  ck.non_negative("suspension.pitch_damping_Nm_s_per_rad", su2.pitch_damping_Nm_s_per_rad,
+                  "N m s/rad");
+  ck.non_negative("suspension.roll_damping_Nm_s_per_rad", su2.roll_damping_Nm_s_per_rad,
+                  "N m s/rad");
   // contact
   const Contact& ct = c.contact;
   ck.non_negative("contact.sigma_nm", ct.sigma_m, "m");
@@ -322,8 +336,9 @@ void validate_case(const Case& c, const FieldOrigins& o) {
   ck.irange("numerics.ny", g.ny, 5, 1 << 20);
   {
     FieldOrigin w = o.find("numerics.nx", file);
-    check_grid_memory_at(w.file, w.line, w.name == "numerics.nx" ? std::string("numerics.nx/ny") : w.name,
-                         g.nx, g.ny);
+    check_grid_memory_at(w.file, w.line,
+                         w.name == "numerics.nx" ? std::string("numerics.nx/ny") : w.name, g.nx,
+                         g.ny);
   }
   auto check_sections = [&](const std::string& p, const std::vector<GridSection>& secs, int nodes,
                             double extent) {
@@ -348,11 +363,13 @@ void validate_case(const Case& c, const FieldOrigins& o) {
   ck.irange("numerics.grid.x_gradient", g.ipmax_x, 0, 1);
   ck.irange("numerics.grid.y_gradient", g.ipmax_y, 0, 1);
   ck.irange("numerics.grid.x_adapt_to", g.adapt_mode_x, 0, 1);
-  auto check_regions = [&](const std::string& p, const std::vector<RefineRegion>& regs, double extent) {
+  auto check_regions = [&](const std::string& p, const std::vector<RefineRegion>& regs,
+                           double extent) {
     for (size_t k = 0; k < regs.size(); ++k) {
       const std::string q = idx(p, k);
       ck.range(q + ".lower_mm", regs[k].lower_m, 0.0, extent, "m", "(0 .. slider size)");
-      ck.range(q + ".upper_mm", regs[k].upper_m, regs[k].lower_m, extent, "m", "(lower .. slider size)");
+      ck.range(q + ".upper_mm", regs[k].upper_m, regs[k].lower_m, extent, "m",
+               "(lower .. slider size)");
       ck.non_negative(q + ".amount", regs[k].amount, "");
     }
   };

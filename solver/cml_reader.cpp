@@ -31,7 +31,8 @@ class Records {
     size_t start = 0;
     while (start <= text.size()) {
       size_t nl = text.find('\n', start);
-      std::string line = text.substr(start, nl == std::string::npos ? std::string::npos : nl - start);
+      std::string line =
+          text.substr(start, nl == std::string::npos ? std::string::npos : nl - start);
       if (!line.empty() && line.back() == '\r') line.pop_back();
       lines_.push_back(std::move(line));
       if (nl == std::string::npos) break;
@@ -105,20 +106,23 @@ class Records {
           break;
         }
         size_t j = i;
-        while (j < rec.size() && rec[j] != ' ' && rec[j] != '\t' && rec[j] != ',' && rec[j] != '/') ++j;
+        while (j < rec.size() && rec[j] != ' ' && rec[j] != '\t' && rec[j] != ',' && rec[j] != '/')
+          ++j;
         std::string word = rec.substr(i, j - i);
         i = j;
         // r*value repeat count
         size_t star = word.find('*');
         if (star != std::string::npos && star > 0 &&
-            std::all_of(word.begin(), word.begin() + star, [](char c) { return c >= '0' && c <= '9'; })) {
+            std::all_of(word.begin(), word.begin() + star,
+                        [](char c) { return c >= '0' && c <= '9'; })) {
           long long r = star <= 6 ? std::stoll(word.substr(0, star)) : 1000000;
           std::string value = word.substr(star + 1);
           if (value.empty())
-            fail(line, field(static_cast<int>(out.size())), "a null value ('" + detail::latin1_to_utf8(word) +
-                                                                "') is not accepted");
+            fail(line, field(static_cast<int>(out.size())),
+                 "a null value ('" + detail::latin1_to_utf8(word) + "') is not accepted");
           if (r < 1 || r > n - static_cast<long long>(out.size()))
-            r = std::max<long long>(1, std::min<long long>(r, n - static_cast<long long>(out.size())));
+            r = std::max<long long>(1,
+                                    std::min<long long>(r, n - static_cast<long long>(out.size())));
           for (long long k = 0; k < r; ++k) out.push_back(Token{value, line});
           continue;
         }
@@ -135,10 +139,12 @@ class Records {
     double v = 0.0;
     bool overflow = false;
     if (!detail::parse_decimal_scaled(t.text, shift, v, &overflow)) {
-      if (overflow) fail(t.line, field, "number out of range: '" + detail::latin1_to_utf8(t.text) + "'");
+      if (overflow)
+        fail(t.line, field, "number out of range: '" + detail::latin1_to_utf8(t.text) + "'");
       std::string lower = t.text;
       for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      bool special = lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos;
+      bool special =
+          lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos;
       fail(t.line, field,
            std::string(special ? "not a finite number: '" : "not a number: '") +
                detail::latin1_to_utf8(t.text) + "'");
@@ -156,8 +162,9 @@ class Records {
   int count(const Token& t, const std::string& field, int lo, int hi) const {
     int v = integer(t, field);
     if (v < lo || v > hi)
-      fail(t.line, field, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                              "], got " + std::to_string(v));
+      fail(t.line, field,
+           "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+               std::to_string(v));
     return v;
   }
 
@@ -183,7 +190,9 @@ void note_line(FieldOrigins& o, const Records& r, const std::string& path, int l
                const std::string& cml_name) {
   o.set(path, FieldOrigin{r.file(), line, cml_name, ""});
 }
-std::string idx(const std::string& base, size_t k) { return base + "[" + std::to_string(k + 1) + "]"; }
+std::string idx(const std::string& base, size_t k) {
+  return base + "[" + std::to_string(k + 1) + "]";
+}
 
 }  // namespace
 
@@ -254,7 +263,8 @@ void parse_cml_rail_into(const std::string& text, const std::string& label, Slid
       const std::string wn = "wall " + std::to_string(w + 1);
       const std::string wp = idx("slider.wall", w);
       WallProfile wall;
-      auto dist = r.read(npts[w], [wn](int k) { return wn + " distance " + std::to_string(k + 1); });
+      auto dist =
+          r.read(npts[w], [wn](int k) { return wn + " distance " + std::to_string(k + 1); });
       for (int k = 0; k < npts[w]; ++k) {
         wall.distance_m.push_back(r.number(dist[k], wn + " distance " + std::to_string(k + 1)));
         note(o, r, idx(wp + ".distance_um", k), dist[k], wn + " distance " + std::to_string(k + 1));
@@ -296,8 +306,10 @@ void parse_cml_rail_into(const std::string& text, const std::string& label, Slid
       in = !sep;
     }
     const int npoi = std::clamp(words, 4, 250);
-    auto xs = r.read(npoi, [](int k) { return "point of interest " + std::to_string(k + 1) + " x"; });
-    auto ys = r.read(npoi, [](int k) { return "point of interest " + std::to_string(k + 1) + " y"; });
+    auto xs =
+        r.read(npoi, [](int k) { return "point of interest " + std::to_string(k + 1) + " x"; });
+    auto ys =
+        r.read(npoi, [](int k) { return "point of interest " + std::to_string(k + 1) + " y"; });
     for (int k = 0; k < npoi; ++k) {
       const std::string pn = "point of interest " + std::to_string(k + 1);
       PointOfInterest p;
@@ -309,7 +321,8 @@ void parse_cml_rail_into(const std::string& text, const std::string& label, Slid
       s.poi.push_back(p);
     }
   } else {
-    r.fail(r.last_line(), "point of interest 1 x", "unexpected end of file (expected the points of interest)");
+    r.fail(r.last_line(), "point of interest 1 x",
+           "unexpected end of file (expected the points of interest)");
   }
 }
 
@@ -337,18 +350,39 @@ void set_slip(Air& air, int imdoel, double beta, double gamma, const Records& r,
     air.user_gamma = g;
   };
   switch (imdoel) {
-    case 0: air.slip = SlipModel::Continuum; break;
-    case 1: air.slip = SlipModel::FirstOrder; break;
-    case 2: air.slip = SlipModel::SecondOrder; break;
-    case 3: case 4: case 5: air.slip = SlipModel::FukuiKaneko; break;
-    case 6: poly(6.0, 12.0); break;
-    case 8: poly(beta, gamma); break;
-    case 11: poly(4.0, 0.0); break;
-    case 15: poly(6.0, 8.0 / 3.0); break;
-    case 22: poly(4.0, 3.0); break;
+    case 0:
+      air.slip = SlipModel::Continuum;
+      break;
+    case 1:
+      air.slip = SlipModel::FirstOrder;
+      break;
+    case 2:
+      air.slip = SlipModel::SecondOrder;
+      break;
+    case 3:
+    case 4:
+    case 5:
+      air.slip = SlipModel::FukuiKaneko;
+      break;
+    case 6:
+      poly(6.0, 12.0);
+      break;
+    case 8:
+      poly(beta, gamma);
+      break;
+    case 11:
+      poly(4.0, 0.0);
+      break;
+    case 15:
+      poly(6.0, 8.0 / 3.0);
+      break;
+    case 22:
+      poly(4.0, 3.0);
+      break;
     default:
-      r.fail(t.line, "imdoel", "unknown flow-factor model " + std::to_string(imdoel) +
-                                   " (known: 0, 1, 2, 3, 4, 5, 6, 8, 11, 15, 22)");
+      r.fail(t.line, "imdoel",
+             "unknown flow-factor model " + std::to_string(imdoel) +
+                 " (known: 0, 1, 2, 3, 4, 5, 6, 8, 11, 15, 22)");
   }
 }
 
@@ -367,7 +401,8 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
     size_t slash = stem.find_last_of('/');
     std::string dir = slash == std::string::npos ? std::string() : stem.substr(0, slash);
     size_t s2 = dir.find_last_of('/');
-    c.name = dir.empty() ? std::string("cml-case") : dir.substr(s2 == std::string::npos ? 0 : s2 + 1);
+    c.name =
+        dir.empty() ? std::string("cml-case") : dir.substr(s2 == std::string::npos ? 0 : s2 + 1);
   }
   Records r(run_text, run_label);
   c.cml.present = true;
@@ -433,7 +468,8 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
       c.disk.radius_m.push_back(p.first);
       c.disk.skew_rad.push_back(p.second);
     }
-    for (int k = 0; k < irpm; ++k) c.disk.rpm.push_back(r.number(trpm[k], "rpm " + std::to_string(k + 1)));
+    for (int k = 0; k < irpm; ++k)
+      c.disk.rpm.push_back(r.number(trpm[k], "rpm " + std::to_string(k + 1)));
     std::stable_sort(c.disk.rpm.begin(), c.disk.rpm.end());
     note(o, r, "disk.radius_mm", trad[0], irad > 1 ? "radii" : "radius");
     note(o, r, "disk.skew_deg", tskew[0], irad > 1 ? "skews" : "skew");
@@ -442,11 +478,13 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
       note_line(o, r, idx("disk.radius_mm", k), trad[k].line, "radii");
       note_line(o, r, idx("disk.skew_deg", k), tskew[k].line, "skews");
     }
-    for (int k = 0; k < irpm && irpm > 1; ++k) note_line(o, r, idx("disk.rpm", k), trpm[k].line, "RPMs");
+    for (int k = 0; k < irpm && irpm > 1; ++k)
+      note_line(o, r, idx("disk.rpm", k), trpm[k].line, "RPMs");
     c.air.altitude_m.clear();
     for (int k = 0; k < ialt; ++k) {
       c.air.altitude_m.push_back(r.number(talt[k], "altitude " + std::to_string(k + 1)));
-      if (ialt > 1) note(o, r, idx("air.altitude_m", k), talt[k], "altitude " + std::to_string(k + 1));
+      if (ialt > 1)
+        note(o, r, idx("air.altitude_m", k), talt[k], "altitude " + std::to_string(k + 1));
     }
     if (ialt == 0) c.air.altitude_m.push_back(0.0);
     if (ialt >= 1) note(o, r, "air.altitude_m", talt[0], ialt > 1 ? "altitudes" : "altitude");
@@ -505,8 +543,10 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
     auto t = r.read(2, names({"nx", "ny"}));
     g.nx = r.integer(t[0], "nx");
     g.ny = r.integer(t[1], "ny");
-    if (g.nx < 5 || g.nx > (1 << 20)) r.fail(t[0].line, "nx", "must lie in [5, 1048576], got " + std::to_string(g.nx));
-    if (g.ny < 5 || g.ny > (1 << 20)) r.fail(t[1].line, "ny", "must lie in [5, 1048576], got " + std::to_string(g.ny));
+    if (g.nx < 5 || g.nx > (1 << 20))
+      r.fail(t[0].line, "nx", "must lie in [5, 1048576], got " + std::to_string(g.nx));
+    if (g.ny < 5 || g.ny > (1 << 20))
+      r.fail(t[1].line, "ny", "must lie in [5, 1048576], got " + std::to_string(g.ny));
     c.cml.nx_rounded = cml_rounded_grid(g.nx);
     c.cml.ny_rounded = cml_rounded_grid(g.ny);
     note_line(o, r, "numerics.nx", t[0].line, "nx/ny");
@@ -521,8 +561,8 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
     g.symmetric_y = r.integer(t[2], "isymm") == 1;
     note(o, r, "numerics.grid.symmetric_y", t[2], "isymm");
   }
-  auto sections = [&](int ns, const char* ax, double extent, int nodes, std::vector<GridSection>& out,
-                      const std::string& path) {
+  auto sections = [&](int ns, const char* ax, double extent, int nodes,
+                      std::vector<GridSection>& out, const std::string& path) {
     std::vector<Token> ends, idxs, ratios;
     const std::string a(ax);
     if (ns > 1) {
@@ -544,7 +584,8 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
         // CML's indices are 1-based; liftoff's end_index is the 0-based node index.
         sec.end_index = r.integer(idxs[k], "n" + a + "t(" + std::to_string(k + 2) + ")") - 1;
         note(o, r, idx(path, k) + ".end_mm", ends[k], a + "nt(" + std::to_string(k + 2) + ")");
-        note(o, r, idx(path, k) + ".end_index", idxs[k], "n" + a + "t(" + std::to_string(k + 2) + ")");
+        note(o, r, idx(path, k) + ".end_index", idxs[k],
+             "n" + a + "t(" + std::to_string(k + 2) + ")");
       } else {
         sec.end_m = extent;
         sec.end_index = nodes - 1;
@@ -564,7 +605,8 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
     g.difmax_x = r.number(t[0], "difmax_x");
     g.decay_x = r.number(t[1], "decay_x");
     g.ipmax_x = r.integer(t[2], "ipmax_x");
-    g.adapt_mode_x = r.integer(t[3], "iadaptmode_x") == 0 ? 0 : 1;  // code: 0 spacing, else pressure
+    g.adapt_mode_x =
+        r.integer(t[3], "iadaptmode_x") == 0 ? 0 : 1;  // code: 0 spacing, else pressure
     note(o, r, "numerics.grid.difmax_x", t[0], "difmax_x");
     note(o, r, "numerics.grid.decay_x", t[1], "decay_x");
     note(o, r, "numerics.grid.x_gradient", t[2], "ipmax_x");
@@ -608,14 +650,26 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
   {
     const int words = r.header_words("the ischeme/imdoel header");
     const int nv = words < 6 ? 5 : (words == 6 ? 6 : 7);
-    auto t = r.read(nv, names({"ischeme", "imdoel", "akmax", "beta", "gamma", "accommodation", "mgnest"}));
+    auto t = r.read(
+        nv, names({"ischeme", "imdoel", "akmax", "beta", "gamma", "accommodation", "mgnest"}));
     const int ischeme = r.integer(t[0], "ischeme");
     switch (ischeme) {
-      case 0: c.numerics.scheme = DiffScheme::Upwind; break;
-      case 1: c.numerics.scheme = DiffScheme::Hybrid; break;
-      case 2: c.numerics.scheme = DiffScheme::PowerLaw; break;
-      case 3: c.numerics.scheme = DiffScheme::Central; break;
-      default: r.fail(t[0].line, "ischeme", "must be 0 (upwind), 1 (hybrid), 2 (power law) or 3 (central), got " + std::to_string(ischeme));
+      case 0:
+        c.numerics.scheme = DiffScheme::Upwind;
+        break;
+      case 1:
+        c.numerics.scheme = DiffScheme::Hybrid;
+        break;
+      case 2:
+        c.numerics.scheme = DiffScheme::PowerLaw;
+        break;
+      case 3:
+        c.numerics.scheme = DiffScheme::Central;
+        break;
+      default:
+        r.fail(t[0].line, "ischeme",
+               "must be 0 (upwind), 1 (hybrid), 2 (power law) or 3 (central), got " +
+                   std::to_string(ischeme));
     }
     note(o, r, "numerics.scheme", t[0], "ischeme");
     imdoel = r.integer(t[1], "imdoel");
@@ -641,15 +695,26 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
   int icmodel = 0;
   {
     const bool with_ab = r.header_words("the icmodel header") >= 4;
-    auto t = r.read(with_ab ? 5 : 3, names({"icmodel", "stdasp", "dnsasp", "ConstantA", "ConstantB"}));
+    auto t =
+        r.read(with_ab ? 5 : 3, names({"icmodel", "stdasp", "dnsasp", "ConstantA", "ConstantB"}));
     icmodel = r.integer(t[0], "icmodel");
     auto& ct = c.contact;
     switch (icmodel) {
-      case 0: ct.model = ContactModel::None; break;
-      case 1: ct.model = ContactModel::GreenwoodWilliamson; break;
-      case 2: ct.model = ContactModel::ChangEtsionBogy; break;
-      case 3: ct.model = ContactModel::None; ct.intermolecular = true; break;  // legacy: IMF on, no contact
-      default: r.fail(t[0].line, "icmodel", "must be 0, 1, 2 or 3, got " + std::to_string(icmodel));
+      case 0:
+        ct.model = ContactModel::None;
+        break;
+      case 1:
+        ct.model = ContactModel::GreenwoodWilliamson;
+        break;
+      case 2:
+        ct.model = ContactModel::ChangEtsionBogy;
+        break;
+      case 3:
+        ct.model = ContactModel::None;
+        ct.intermolecular = true;
+        break;  // legacy: IMF on, no contact
+      default:
+        r.fail(t[0].line, "icmodel", "must be 0, 1, 2 or 3, got " + std::to_string(icmodel));
     }
     note(o, r, "contact.model", t[0], "icmodel");
     note(o, r, "contact.intermolecular", t[0], "icmodel");
@@ -721,9 +786,13 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
     bool in_section = false;
     while (!r.at_end()) {
       const std::string& rec = r.peek();
-      if (rec.find("End of Input Data") != std::string::npos || rec.find("omments") != std::string::npos) break;
+      if (rec.find("End of Input Data") != std::string::npos ||
+          rec.find("omments") != std::string::npos)
+        break;
       if (!in_section) {
-        if (rec.find("dditional") != std::string::npos || rec.find("arameters") != std::string::npos) in_section = true;
+        if (rec.find("dditional") != std::string::npos ||
+            rec.find("arameters") != std::string::npos)
+          in_section = true;
         r.skip("the optional section");
         continue;
       }
@@ -743,7 +812,8 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
       }
       r.skip("an optional parameter name line");
       if (keys.empty()) continue;
-      auto vals = r.read(static_cast<int>(keys.size()), [keys](int k) { return keys[std::min<size_t>(k, keys.size() - 1)]; });
+      auto vals = r.read(static_cast<int>(keys.size()),
+                         [keys](int k) { return keys[std::min<size_t>(k, keys.size() - 1)]; });
       for (size_t k = 0; k < keys.size(); ++k) {
         const std::string& key = keys[k];
         const Token& v = vals[k];
@@ -781,9 +851,12 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
     const FieldOrigin alt = o.find("air.altitude_m", run_label);
     const FieldOrigin tmp = o.find("air.temperature_C", run_label);
     if (!(c.air.temperature_C > -100.0 && c.air.temperature_C < 500.0))
-      throw InputError(tmp.file, tmp.line, tmp.name, "must lie in [-100, 500] C, got '" + tmp.text + "'");
+      throw InputError(tmp.file, tmp.line, tmp.name,
+                       "must lie in [-100, 500] C, got '" + tmp.text + "'");
     if (!(c.air.altitude_m[0] > -4999.0 && c.air.altitude_m[0] <= 11000.0))
-      throw InputError(alt.file, alt.line, alt.name, "must lie in [-4999, 11000] m (standard atmosphere), got '" + alt.text + "'");
+      throw InputError(
+          alt.file, alt.line, alt.name,
+          "must lie in [-4999, 11000] m (standard atmosphere), got '" + alt.text + "'");
     apply_standard_air(c.air, c.air.altitude_m[0]);
   }
   (void)t_p0;

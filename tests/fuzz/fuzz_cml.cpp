@@ -16,7 +16,8 @@ const char* kRail =
     "2.0E-7 1.0E-7 1.0E-7\n"
     " 4 1\n0.0 0.05E-3 1\n1.0E-3 0.05E-3 0\n1.0E-3 0.25E-3 1\n0.0 0.25E-3 0\n0.0\n"
     " 3\n 0.0 5.0E-6 2.0E-5\n 0.0 0.8E-6 3.0E-6\n"
-    "1.5E-4 8.0E-3 3.0E-6\n2.0E-8 5.0E-9 1.0E-9\n 1.22E-3 1.2E-3 0.95E-3 0.95E-3\n 0.5E-3 0.5E-3 0.15E-3 0.85E-3\n";
+    "1.5E-4 8.0E-3 3.0E-6\n2.0E-8 5.0E-9 1.0E-9\n 1.22E-3 1.2E-3 0.95E-3 0.95E-3\n 0.5E-3 0.5E-3 "
+    "0.15E-3 0.85E-3\n";
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

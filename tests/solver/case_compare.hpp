@@ -13,11 +13,11 @@
 namespace liftoff::test {
 
 struct CompareOptions {
-  int ulps = 0;               ///< allowed distance of doubles in units in the last place
-  int factor_ulps = 0;        ///< for fields stored through a non-decimal unit (deg, gf)
-  bool names = true;          ///< compare case, rail and POI names
-  bool source_file = false;   ///< compare Case::source_file
-  bool cml = true;            ///< compare Case::cml
+  int ulps = 0;              ///< allowed distance of doubles in units in the last place
+  int factor_ulps = 0;       ///< for fields stored through a non-decimal unit (deg, gf)
+  bool names = true;         ///< compare case, rail and POI names
+  bool source_file = false;  ///< compare Case::source_file
+  bool cml = true;           ///< compare Case::cml
 };
 
 class CaseDiff {
@@ -51,7 +51,8 @@ class CaseDiff {
   void s(const std::string& p, const std::string& a, const std::string& b) {
     if (a != b) diffs.push_back(p + ": '" + a + "' != '" + b + "'");
   }
-  void v(const std::string& p, const std::vector<double>& a, const std::vector<double>& b, bool factor = false) {
+  void v(const std::string& p, const std::vector<double>& a, const std::vector<double>& b,
+         bool factor = false) {
     if (a.size() != b.size()) {
       diffs.push_back(p + ": size " + std::to_string(a.size()) + " != " + std::to_string(b.size()));
       return;
@@ -84,7 +85,8 @@ class CaseDiff {
         e(p + ".type", x.type, y.type);
         e(p + ".edge_wall", x.edge_wall, y.edge_wall);
         d(p + ".depth", x.depth_m, y.depth_m);
-        for (int k = 0; k < 3; ++k) d(p + ".plane_depth" + std::to_string(k), x.plane_depth_m[k], y.plane_depth_m[k]);
+        for (int k = 0; k < 3; ++k)
+          d(p + ".plane_depth" + std::to_string(k), x.plane_depth_m[k], y.plane_depth_m[k]);
         if (x.vertices_m.size() != y.vertices_m.size()) {
           diffs.push_back(p + ".vertices: count differs");
         } else {
@@ -99,7 +101,8 @@ class CaseDiff {
       diffs.push_back("slider.walls: count differs");
     } else {
       for (size_t w = 0; w < a.walls.size(); ++w) {
-        v("slider.wall" + std::to_string(w) + ".distance", a.walls[w].distance_m, b.walls[w].distance_m);
+        v("slider.wall" + std::to_string(w) + ".distance", a.walls[w].distance_m,
+          b.walls[w].distance_m);
         v("slider.wall" + std::to_string(w) + ".depth", a.walls[w].depth_m, b.walls[w].depth_m);
       }
     }
@@ -118,7 +121,8 @@ class CaseDiff {
   void grid(const GridSpec& a, const GridSpec& b) {
     e("grid.nx", a.nx, b.nx);
     e("grid.ny", a.ny, b.ny);
-    auto secs = [&](const std::string& p, const std::vector<GridSection>& x, const std::vector<GridSection>& y) {
+    auto secs = [&](const std::string& p, const std::vector<GridSection>& x,
+                    const std::vector<GridSection>& y) {
       if (x.size() != y.size()) return diffs.push_back(p + ": count differs");
       for (size_t k = 0; k < x.size(); ++k) {
         d(p + std::to_string(k) + ".end", x[k].end_m, y[k].end_m);
@@ -137,7 +141,8 @@ class CaseDiff {
     e("grid.ipmax_x", a.ipmax_x, b.ipmax_x);
     e("grid.ipmax_y", a.ipmax_y, b.ipmax_y);
     e("grid.adapt_mode_x", a.adapt_mode_x, b.adapt_mode_x);
-    auto regs = [&](const std::string& p, const std::vector<RefineRegion>& x, const std::vector<RefineRegion>& y) {
+    auto regs = [&](const std::string& p, const std::vector<RefineRegion>& x,
+                    const std::vector<RefineRegion>& y) {
       if (x.size() != y.size()) return diffs.push_back(p + ": count differs");
       for (size_t k = 0; k < x.size(); ++k) {
         d(p + std::to_string(k) + ".lower", x[k].lower_m, y[k].lower_m);
@@ -207,7 +212,8 @@ class CaseDiff {
     grid(a.numerics.grid, b.numerics.grid);
     e("numerics.scheme", a.numerics.scheme, b.numerics.scheme);
     d("numerics.reynolds_tolerance", a.numerics.reynolds_tolerance, b.numerics.reynolds_tolerance);
-    d("numerics.equilibrium_tolerance", a.numerics.equilibrium_tolerance, b.numerics.equilibrium_tolerance);
+    d("numerics.equilibrium_tolerance", a.numerics.equilibrium_tolerance,
+      b.numerics.equilibrium_tolerance);
     e("numerics.multigrid_levels", a.numerics.multigrid_levels, b.numerics.multigrid_levels);
     e("numerics.compute_stiffness", a.numerics.compute_stiffness, b.numerics.compute_stiffness);
     d("initial.fly_height", a.initial.fly_height_m, b.initial.fly_height_m);

@@ -1,6 +1,7 @@
 // Native TOML cases: exact unit conversion, documented defaults, standard air, rails_from_cml,
 // and a lossless TOML -> case -> TOML round trip (bit-exact doubles).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
 
 #include "solver/case_internal.hpp"
 #include "solver/case_io.hpp"
@@ -66,7 +66,9 @@ void units_round_once() {
   EXPECT_EQ(detail::format_decimal_scaled(27e-3, -3), "27.0");
   // through a non-decimal factor: the shortest text that reads back exactly
   const double preload = 8e-4 * detail::kStandardGravity;
-  EXPECT_EQ(detail::format_decimal_scaled(detail::invert_factor(preload, detail::kStandardGravity), -3), "0.8");
+  EXPECT_EQ(
+      detail::format_decimal_scaled(detail::invert_factor(preload, detail::kStandardGravity), -3),
+      "0.8");
 }
 
 void minimal_case_defaults() {
@@ -104,7 +106,8 @@ void minimal_case_defaults() {
 }
 
 void standard_air_in_toml() {
-  std::string t = std::string(kMinimal) + "[air]\nstandard_air = true\naltitude_m = 1000\ntemperature_C = 25\n";
+  std::string t =
+      std::string(kMinimal) + "[air]\nstandard_air = true\naltitude_m = 1000\ntemperature_C = 25\n";
   const Case c = parse_case_toml(t, "a.toml");
   EXPECT_TRUE(c.air.standard_air);
   EXPECT_NEAR(c.air.ambient_pressure_Pa, 89874.6, 2.0);
@@ -127,7 +130,8 @@ void rails_from_cml_import() {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("liftoff-test-" + std::to_string(::getpid()));
   fs::create_directories(dir / "sub");
-  fs::copy_file(test::source_path("examples/own-cml/rail.dat"), dir / "sub" / "rail.dat", fs::copy_options::overwrite_existing);
+  fs::copy_file(test::source_path("examples/own-cml/rail.dat"), dir / "sub" / "rail.dat",
+                fs::copy_options::overwrite_existing);
   const std::string toml =
       "[slider]\nrails_from_cml = \"sub/rail.dat\"\ncrown_nm = 33.0\n"
       "[disk]\nradius_mm = 20\nrpm = 7200\n[suspension]\npreload_gf = 2.5\n";
@@ -185,11 +189,15 @@ void round_trip_random_cases() {
     s.crown_m = r(-20e-9, 30e-9);
     s.camber_m = r(-5e-9, 10e-9);
     s.twist_m = r(-3e-9, 3e-9);
-    s.walls.assign(2, WallProfile{{r(-2e-6, 0), r(1e-6, 5e-6), r(6e-6, 9e-6)}, {r(0, 1e-7), r(0, 1e-6), r(1e-6, 2e-6)}});
+    s.walls.assign(2, WallProfile{{r(-2e-6, 0), r(1e-6, 5e-6), r(6e-6, 9e-6)},
+                                  {r(0, 1e-7), r(0, 1e-6), r(1e-6, 2e-6)}});
     Rail plane;
     plane.name = "plane";
     plane.type = RailType::Plane;
-    plane.vertices_m = {{r(0, 1e-4), r(0, 1e-4)}, {r(3e-4, 4e-4), r(0, 1e-4)}, {r(3e-4, 4e-4), r(3e-4, 4e-4)}, {r(0, 1e-4), r(3e-4, 4e-4)}};
+    plane.vertices_m = {{r(0, 1e-4), r(0, 1e-4)},
+                        {r(3e-4, 4e-4), r(0, 1e-4)},
+                        {r(3e-4, 4e-4), r(3e-4, 4e-4)},
+                        {r(0, 1e-4), r(3e-4, 4e-4)}};
     plane.edge_wall = {0, 1, 2, 1};
     plane.plane_depth_m = {r(0, 1e-6), r(0, 1e-6), r(0, 1e-6)};
     s.rails.push_back(plane);
@@ -244,7 +252,8 @@ void round_trip_random_cases() {
     auto& g = c.numerics.grid;
     g.nx = 97 + trial;
     g.ny = 65 + trial;
-    g.x_sections = {{r(0.1, 0.4) * s.length_m, 30, r(0.9, 1.1)}, {s.length_m, g.nx - 1, r(0.9, 1.1)}};
+    g.x_sections = {{r(0.1, 0.4) * s.length_m, 30, r(0.9, 1.1)},
+                    {s.length_m, g.nx - 1, r(0.9, 1.1)}};
     g.y_sections = {{s.width_m, g.ny - 1, r(0.9, 1.1)}};
     g.symmetric_y = true;
     g.adapt = 2;

@@ -13,8 +13,8 @@
 #include "solver/case_internal.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
-#include "tests/test_util.hpp"
 #include "tests/solver/case_compare.hpp"
+#include "tests/test_util.hpp"
 
 namespace {
 
@@ -28,7 +28,8 @@ std::string slurp(const std::string& path) {
 }
 /// Relative closeness.
 void expect_rel(double got, double want, double rel, const char* what) {
-  EXPECT_LE(std::fabs(got - want), rel * std::fabs(want)) << what << ": got " << got << ", want " << want;
+  EXPECT_LE(std::fabs(got - want), rel * std::fabs(want))
+      << what << ": got " << got << ", want " << want;
 }
 /// `got` rounded to `digits` significant digits is `want` (which has that many digits).
 void expect_digits(double got, double want, int digits, const char* what) {
@@ -77,7 +78,8 @@ void pico_sample_numbers() {
   EXPECT_EQ(s.rails[4].edge_wall[8], 1);
   EXPECT_EQ(s.rails[3].depth_m, m("2.0000E-008"));
   // wall profiles
-  EXPECT_EQ(s.walls[0].distance_m, (std::vector<double>{0.0, m("2.0E-6"), m("5.0E-6"), m("7.5E-6"), m("1.0E-5")}));
+  EXPECT_EQ(s.walls[0].distance_m,
+            (std::vector<double>{0.0, m("2.0E-6"), m("5.0E-6"), m("7.5E-6"), m("1.0E-5")}));
   EXPECT_EQ(s.walls[0].depth_m.back(), m("2.0000E-008"));
   ASSERT_EQ(s.walls[2].distance_m.size(), 9u);
   EXPECT_EQ(s.walls[2].distance_m[8], m("4.4000E-005"));
@@ -165,8 +167,10 @@ void femto23_sample_numbers() {
   EXPECT_EQ(s.rails[2].edge_wall[5], 6);
   EXPECT_EQ(s.rails[22].edge_wall, (std::vector<int>{28, 0, 28, 0}));
   EXPECT_EQ(s.rails[22].depth_m, m("1.3510E-006"));
-  const int counts[28] = {2, 3, 5, 3, 2, 2, 2, 3, 3, 2, 2, 2, 2, 5, 2, 2, 2, 2, 5, 5, 5, 5, 2, 2, 2, 2, 2, 2};
-  for (int w = 0; w < 28; ++w) EXPECT_EQ(s.walls[w].distance_m.size(), static_cast<size_t>(counts[w])) << "wall " << w + 1;
+  const int counts[28] = {2, 3, 5, 3, 2, 2, 2, 3, 3, 2, 2, 2, 2, 5,
+                          2, 2, 2, 2, 5, 5, 5, 5, 2, 2, 2, 2, 2, 2};
+  for (int w = 0; w < 28; ++w)
+    EXPECT_EQ(s.walls[w].distance_m.size(), static_cast<size_t>(counts[w])) << "wall " << w + 1;
   EXPECT_EQ(s.walls[0].distance_m[1], m("1.4665E-009"));
   EXPECT_EQ(s.walls[0].depth_m[1], m("2.5400E-009"));
   EXPECT_EQ(s.walls[27].distance_m[1], m("9.9720E-008"));
@@ -212,18 +216,21 @@ void standard_air_independent_values() {
   // lambda = k T / (sqrt 2 pi d^2 p), mu = B T^1.5 / (T + S), computed independently
   const double T = 298.15;
   expect_rel(a.viscosity_Pa_s, 1.458e-6 * std::pow(T, 1.5) / (T + 110.4), 1e-14, "mu(25 C)");
-  expect_rel(a.mean_free_path_m, 8.314 * T / (std::sqrt(2.0) * M_PI * 3.65e-10 * 3.65e-10 * 6.02214076e23 * 101325.0),
+  expect_rel(a.mean_free_path_m,
+             8.314 * T / (std::sqrt(2.0) * M_PI * 3.65e-10 * 3.65e-10 * 6.02214076e23 * 101325.0),
              1e-9, "lambda(25 C)");
   apply_standard_air(a, 1000.0);
   expect_rel(a.ambient_pressure_Pa, 89874.6, 2e-5, "p(1000 m), 1976 table");
   apply_standard_air(a, 5000.0);
   expect_rel(a.ambient_pressure_Pa, 54019.9, 2e-5, "p(5000 m), 1976 table");
-  expect_rel(a.mean_free_path_m, 8.314 * T / (std::sqrt(2.0) * M_PI * 3.65e-10 * 3.65e-10 * 6.02214076e23 * 54019.9),
+  expect_rel(a.mean_free_path_m,
+             8.314 * T / (std::sqrt(2.0) * M_PI * 3.65e-10 * 3.65e-10 * 6.02214076e23 * 54019.9),
              5e-5, "lambda scales as 1/p");
 }
 
 Case own_cml() {
-  return read_cml(test::source_path("examples/own-cml/run.dat"), test::source_path("examples/own-cml/rail.dat"));
+  return read_cml(test::source_path("examples/own-cml/run.dat"),
+                  test::source_path("examples/own-cml/rail.dat"));
 }
 
 void own_example_cml_and_toml_agree() {
@@ -272,7 +279,8 @@ void femto23_lossless() {
   cml_toml_cml_lossless(run, rail);
 }
 void own_lossless() {
-  cml_toml_cml_lossless(test::source_path("examples/own-cml/run.dat"), test::source_path("examples/own-cml/rail.dat"));
+  cml_toml_cml_lossless(test::source_path("examples/own-cml/run.dat"),
+                        test::source_path("examples/own-cml/rail.dat"));
 }
 
 /// The comparison used above does see a one-ulp change of any double it checks.
@@ -304,12 +312,17 @@ std::string latin1_headers(const std::string& s, bool run) {
   std::string l, out;
   bool optional_section = false;
   for (int k = 1; std::getline(in, l); ++k) {
-    bool header = run ? (!optional_section && l.find_first_of("abcdfghijklmnopqrstuvwxyz*") != std::string::npos &&
+    bool header = run ? (!optional_section &&
+                         l.find_first_of("abcdfghijklmnopqrstuvwxyz*") != std::string::npos &&
                          l.find("E+") == std::string::npos && l.find("E-") == std::string::npos &&
                          l.find("e-") == std::string::npos && l.find("e+") == std::string::npos)
                       : k <= 2;
     if (l.find("dditional") != std::string::npos) optional_section = true;
-    out += l + (header ? std::string(" \xB5m \xE9t\xE9 \xB0" "C \xB1") : std::string()) + "\n";
+    out += l +
+           (header ? std::string(" \xB5m \xE9t\xE9 \xB0"
+                                 "C \xB1")
+                   : std::string()) +
+           "\n";
   }
   return out;
 }
@@ -347,8 +360,11 @@ void grid_rounding_rule() {
   const std::string rail = slurp(test::source_path("examples/own-cml/rail.dat"));
   const int line = line_of(run, " 129     129");
   ASSERT_GT(line, 0);
-  struct Want { int n, rounded; };
-  for (Want w : {Want{100, 97}, Want{129, 129}, Want{136, 129}, Want{137, 145}, Want{20, 33}, Want{2000, 993}, Want{993, 993}}) {
+  struct Want {
+    int n, rounded;
+  };
+  for (Want w : {Want{100, 97}, Want{129, 129}, Want{136, 129}, Want{137, 145}, Want{20, 33},
+                 Want{2000, 993}, Want{993, 993}}) {
     // an x section ending at node 97 needs nx > 97; use y for the sizes below that
     const std::string r = replace_line(run, line, " 129 " + std::to_string(w.n));
     const Case c = parse_cml(r, "run.dat", rail, "rail.dat");
@@ -396,12 +412,19 @@ void model_mapping() {
   const std::string run0 = slurp(test::source_path("examples/own-cml/run.dat"));
   const std::string rail = slurp(test::source_path("examples/own-cml/rail.dat"));
   const int rl = line_of(run0, " 2              3             1.0000E-007");
-  struct S { int imdoel; SlipModel m; double beta, gamma; };
-  for (S s : {S{0, SlipModel::Continuum, 6, 6}, S{1, SlipModel::FirstOrder, 6, 6}, S{2, SlipModel::SecondOrder, 6, 6},
-              S{5, SlipModel::FukuiKaneko, 6, 6}, S{6, SlipModel::UserPolynomial, 6, 12},
-              S{8, SlipModel::UserPolynomial, 2.5, 0.5}, S{11, SlipModel::UserPolynomial, 4, 0},
-              S{15, SlipModel::UserPolynomial, 6, 8.0 / 3.0}, S{22, SlipModel::UserPolynomial, 4, 3}}) {
-    const std::string r = replace_line(run0, rl, " 1 " + std::to_string(s.imdoel) + " 1e-7 2.5 0.5 1.0 4");
+  struct S {
+    int imdoel;
+    SlipModel m;
+    double beta, gamma;
+  };
+  for (S s :
+       {S{0, SlipModel::Continuum, 6, 6}, S{1, SlipModel::FirstOrder, 6, 6},
+        S{2, SlipModel::SecondOrder, 6, 6}, S{5, SlipModel::FukuiKaneko, 6, 6},
+        S{6, SlipModel::UserPolynomial, 6, 12}, S{8, SlipModel::UserPolynomial, 2.5, 0.5},
+        S{11, SlipModel::UserPolynomial, 4, 0}, S{15, SlipModel::UserPolynomial, 6, 8.0 / 3.0},
+        S{22, SlipModel::UserPolynomial, 4, 3}}) {
+    const std::string r =
+        replace_line(run0, rl, " 1 " + std::to_string(s.imdoel) + " 1e-7 2.5 0.5 1.0 4");
     const Case c = parse_cml(r, "run.dat", rail, "rail.dat");
     EXPECT_EQ(c.air.slip, s.m) << "imdoel " << s.imdoel;
     EXPECT_EQ(c.numerics.scheme, DiffScheme::Hybrid);
@@ -411,7 +434,8 @@ void model_mapping() {
     }
   }
   const int cl = line_of(run0, " 2             1.0000E-009");
-  Case c = parse_cml(replace_line(run0, cl, " 3 1e-9 5e14 1e-19 2e-76"), "run.dat", rail, "rail.dat");
+  Case c =
+      parse_cml(replace_line(run0, cl, " 3 1e-9 5e14 1e-19 2e-76"), "run.dat", rail, "rail.dat");
   EXPECT_EQ(c.contact.model, ContactModel::None);
   EXPECT_TRUE(c.contact.intermolecular);
   EXPECT_EQ(c.contact.hamaker_B, 2e-76);
@@ -453,7 +477,8 @@ void list_directed_records() {
   ca.slider = a;
   cb.slider = b;
   EXPECT_EQ(test::case_differences(ca, cb), "");
-  std::string rep = replace_line(base, line_of(base, " 5.0000E-04  5.0000E-04  1.5000E-04"), " 2*5.0E-4 1.5000E-04  8.5000E-04");
+  std::string rep = replace_line(base, line_of(base, " 5.0000E-04  5.0000E-04  1.5000E-04"),
+                                 " 2*5.0E-4 1.5000E-04  8.5000E-04");
   Slider c;
   parse_cml_rail(rep, "rail.dat", c);
   EXPECT_EQ(c.poi[1].y_m, 5e-4);
