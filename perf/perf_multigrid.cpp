@@ -134,13 +134,17 @@ void run(const Args& a) {
     const int cap = n <= 257 ? a.relax_max_sweeps : std::max(50, a.relax_max_sweeps / 8);
     const MultigridResult rel = mg.relax_only(A, x, cap, 1e-8);
     double relax_s = rel.seconds;
-    std::string relax_note = std::to_string(rel.cycles) + " sweeps";
-    if (!rel.converged && rel.convergence_factor > 0.0 && rel.convergence_factor < 1.0) {
-      const double need = std::log(1e-8) / std::log(rel.convergence_factor);
+    std::string relax_note =
+        std::to_string(rel.cycles) + (rel.converged ? " sweeps" : " sweeps, not converged");
+    // Rate over the second half of the sweeps (the first ones carry the boundary values in).
+    const size_t h = rel.history.size() - 1, h2 = h / 2;
+    const double rate = h >= 2 ? std::pow(rel.history[h] / rel.history[h2], 1.0 / (h - h2)) : 0.0;
+    if (!rel.converged && rate > 0.0 && rate < 1.0) {
+      const double need =
+          rel.cycles + std::log(1e-8 * rel.initial_residual / rel.final_residual) / std::log(rate);
       relax_s = rel.seconds / rel.cycles * need;
       char buf[96];
-      std::snprintf(buf, sizeof buf, "extrapolated: %.0f sweeps at %.5f/sweep", need,
-                    rel.convergence_factor);
+      std::snprintf(buf, sizeof buf, "extrapolated: %.0f sweeps at %.5f/sweep", need, rate);
       relax_note = buf;
     }
     char lu_buf[32] = "-", ratio_buf[32] = "-";
@@ -151,9 +155,10 @@ void run(const Args& a) {
     std::printf("%6d %7.0f %3d %6d %9.3f %9.4f %10.3f %9.1f %9.4f %7s %9s %9.2f %s\n", n, cells,
                 mg.levels(), best.cycles, best.convergence_factor, best.seconds,
                 per_cycle * 1e3, merit, fmg_s, lu_buf, ratio_buf, relax_s, relax_note.c_str());
+    char diff_buf[48] = "(no SparseLU at this size)";
+    if (diff >= 0) std::snprintf(diff_buf, sizeof diff_buf, "%.1e", diff);
     std::printf("        time per cell %.1f ns; multigrid vs SparseLU max relative difference %s\n",
-                best.seconds / cells * 1e9,
-                diff >= 0 ? std::to_string(diff).c_str() : "(no SparseLU at this size)");
+                best.seconds / cells * 1e9, diff_buf);
     std::fflush(stdout);
   }
 }
