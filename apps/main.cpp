@@ -1,6 +1,7 @@
 // liftoff: contact take-off simulator of a hard-disk slider. Thin front end: parse options,
 // initialise Kokkos, dispatch to the subcommand, turn exceptions into messages and exit codes.
 #include <Kokkos_Core.hpp>
+#include <cstdlib>
 #include <iostream>
 
 #include "apps/commands.hpp"
@@ -16,12 +17,18 @@ int main(int argc, char** argv) {
   // (subcommands are registered here)
   commands.push_back(liftoff::app::add_geometry(app));
   commands.push_back(liftoff::app::add_convert(app));
+  commands.push_back(liftoff::app::add_fly(app));
+  commands.push_back(liftoff::app::add_tov(app));
+  commands.push_back(liftoff::app::add_render(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   int rc = 1;
+  // The OpenMP runtime has already read its environment: with OMP_PROC_BIND unset it does not
+  // bind threads, which is what "false" says. Setting it only silences Kokkos' advice banner.
+  setenv("OMP_PROC_BIND", "false", /*overwrite=*/0);
   Kokkos::initialize(argc, argv);
   try {
     for (auto& c : commands)

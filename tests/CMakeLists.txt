@@ -62,6 +62,29 @@ liftoff_add_test(test_snapshot SOURCES solver/test_snapshot.cpp)
 # OSMesa renderer: reference images (tests/data/render_*.png), colour-map ends, determinism;
 # skips with the reason when built without OSMesa.
 liftoff_add_test(test_render SOURCES render/test_render.cpp)
+# liftoff render on a synthetic run (the take-off driver's snapshots have the same format).
+if(LIFTOFF_HAVE_RENDER)
+  foreach(_t 1 3)
+    liftoff_add_cli_test(cli_render_synthetic_${_t}
+      ARGS render ${CMAKE_CURRENT_BINARY_DIR}/cli_render_t${_t} --write-synthetic ${PROJECT_SOURCE_DIR}/examples/nutcracker.toml
+           --synthetic-frames 4 --size 160x96 --no-movie
+      PASS_REGEX "4 frames of nutcracker-like-50.*rendered 4 frames.*wrote .*frame_00000\\.png")
+    set_tests_properties(cli_render_synthetic_${_t} PROPERTIES
+      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2;LP_NUM_THREADS=${_t}" FIXTURES_SETUP render_t${_t})
+  endforeach()
+  # The frames do not depend on llvmpipe's thread count: identical PNG bytes.
+  add_test(NAME cli_render_thread_independent
+    COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/cli_render_t1/render/frame_00003.png
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_render_t3/render/frame_00003.png)
+  set_tests_properties(cli_render_thread_independent PROPERTIES LABELS cli FIXTURES_REQUIRED "render_t1;render_t3")
+  liftoff_add_cli_test(cli_render_bad_size
+    ARGS render ${CMAKE_CURRENT_BINARY_DIR}/cli_render_t1 --size 12x PASS_REGEX "input error: .*--size.*'12x'")
+else()
+  liftoff_add_cli_test(cli_render_disabled
+    ARGS render ${CMAKE_CURRENT_BINARY_DIR}/cli_render_none PASS_REGEX "built without the OSMesa renderer")
+endif()
+liftoff_add_cli_test(cli_render_not_a_run
+  ARGS render ${CMAKE_CURRENT_BINARY_DIR}/no-such-run PASS_REGEX "no-such-run/snapshots\\.json.*liftoff takeoff|without the OSMesa")
 liftoff_add_test(test_vtk SOURCES solver/test_vtk.cpp)
 # The pico-sample geometry test needs the CML rail.dat reader; it skips until that is built.
 get_target_property(_lo_sources liftoff SOURCES)
