@@ -13,8 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "solver/case_io.hpp"
 #include "solver/error.hpp"
+#include "solver/geometry.hpp"
 #include "solver/reynolds.hpp"
+#include "tests/test_util.hpp"
 
 namespace liftoff {
 namespace {
@@ -331,7 +334,7 @@ void transient_with_huge_step_is_steady() {
 /// BDF2 is second order in time, implicit Euler first: a strip whose spacing oscillates,
 /// compared at t_end with a fine-step BDF2 solution.
 void bdf2_second_order_in_time() {
-  const int nx = 65;
+  const int nx = 33;
   Grid g;
   g.x = uniform_grid_1d(nx, kL);
   g.y = uniform_grid_1d(3, 0.1 * kL);
@@ -451,6 +454,50 @@ void linear_solver_choice_does_not_change_answer() {
               sm.stats.iterations, sm.stats.linear_cycles, sm.stats.direct_fallbacks);
 }
 
+// ------------------------------------------------------------ the pico sample
+/// The CML pico slider (8 rails, 1.6 um base recess, h_m = 5 nm, Lambda ~ 1e6, FK slip with the
+/// standard-atmosphere air of its run.dat) at CML Air's converged attitude (6.872 nm,
+/// 117.28 urad, -2.17 urad): the air forces must agree with CML Air's (cml-air-pico.md:
+/// +3.1368 g / -2.3368 g, min p/p0 - 1 = -0.880). Our uniform 129^2 grid against CML's adapted
+/// 193^2 grid: the positive force moves by 4.7% from 129^2 to 257^2 here, so 5% is the grid
+/// uncertainty allowed; the sub-ambient minimum is a smooth feature, 1%.
+void pico_forces_match_cml_air(const std::string& run, const std::string& rail) {
+  const Case c = read_cml(run, rail);
+  const int n = 129;
+  Grid g;
+  g.x = uniform_grid_1d(n, c.slider.length_m);
+  g.y = uniform_grid_1d(n, c.slider.width_m);
+  g.length_m = c.slider.length_m;
+  g.width_m = c.slider.width_m;
+  const Clearance cl = build_clearance(c.slider, g, 4);
+  Attitude a;
+  a.fly_height_m = 6.872e-9;
+  a.pitch_rad = 117.28e-6;
+  a.roll_rad = -2.17e-6;
+  Spacing sp{View2D("h_cv", n, n), View2D("h_xf", n + 1, n), View2D("h_yf", n, n + 1)};
+  compute_spacing(cl, a, sp.cv, sp.xf, sp.yf);
+  ReynoldsOptions o;
+  o.linear_solver = LinearSolverKind::Direct;
+  ReynoldsSolver s;
+  s.setup(g, c, OperatingPoint{c.disk.radius_m.at(0), c.disk.skew_rad.at(0), c.disk.rpm.at(0)}, o);
+  EXPECT_GT(s.bearing_numbers().lambda_centre, 1e5);
+  View2D P("P", n, n);
+  Kokkos::deep_copy(P, 1.0);
+  const SolveStats st = s.solve_steady(sp.cv, sp.xf, sp.yf, P);
+  EXPECT_LE(st.iterations, 10) << "Newton iterations from P = 1";
+  const AirForces f = reduce_air_forces(g, c.air.ambient_pressure_Pa, P, 0.0, 0.0);
+  const double gram = 9.80665e-3;
+  EXPECT_NEAR(f.positive_force_N / gram, 3.1368, 0.05 * 3.1368);
+  EXPECT_NEAR(f.negative_force_N / gram, -2.3368, 0.05 * 2.3368);
+  const std::vector<double> Ph = to_host(P);
+  double pmin = 1e9;
+  for (double v : Ph) pmin = std::fmin(pmin, v);
+  EXPECT_NEAR(pmin - 1.0, -0.880, 0.01 * 0.880);
+  std::printf("  pico 129^2: +%.4f g / %.4f g, min p/p0-1 %.4f, %d Newton steps, %.2f s\n",
+              f.positive_force_N / gram, f.negative_force_N / gram, pmin - 1.0, st.iterations,
+              st.seconds);
+}
+
 // ------------------------------------------------------------ errors
 void errors_name_where_and_when() {
   const Grid g = make_grid2(17, 13);
@@ -548,6 +595,11 @@ TEST(Reynolds2D, TransientHugeStepIsSteady) { transient_with_huge_step_is_steady
 TEST(Reynolds2D, Bdf2SecondOrderInTime) { bdf2_second_order_in_time(); }
 TEST(Reynolds2D, MultigridMatchesDirect) { multigrid_matches_direct(); }
 TEST(Reynolds2D, LinearSolverChoiceSameAnswer) { linear_solver_choice_does_not_change_answer(); }
+TEST(Reynolds2D, PicoForcesMatchCmlAir) {
+  LIFTOFF_REQUIRE_SHARED(run, "reference/cml-samples/pico/run.dat");
+  LIFTOFF_REQUIRE_SHARED(rail, "reference/cml-samples/pico/rail.dat");
+  pico_forces_match_cml_air(run, rail);
+}
 TEST(Reynolds2D, ErrorsNameWhereAndWhen) { errors_name_where_and_when(); }
 TEST(Reynolds2D, DeterminismWriter) { determinism_writer(); }
 TEST(Reynolds2D, SameAnswerOneAndTwoThreads) { thread_determinism(); }
