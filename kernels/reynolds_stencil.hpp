@@ -223,7 +223,7 @@ struct ReynoldsUpdate {
   }
 };
 
-/// Counts nodes where P is not finite or not positive, or where the spacing is not positive.
+/// Counts entries that are not finite and positive (pressures, spacings).
 struct ReynoldsBadCount {
   ConstView2D P;
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {

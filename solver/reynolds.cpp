@@ -152,18 +152,12 @@ void ReynoldsSolver::check_spacing(ConstView2D h_cv, ConstView2D h_xface,
                       static_cast<int>(h_yface.extent(0)) == nx_ &&
                       static_cast<int>(h_yface.extent(1)) == ny_ + 1,
                   "ReynoldsSolver: spacing fields have the wrong shape");
-  struct Count {
-    ConstView2D h;
-    KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {
-      if (!(h(i, j) > 0.0) || !kmath::isfinite(h(i, j))) ++n;
-    }
-  };
   const ConstView2D fields[3] = {h_cv, h_xface, h_yface};
   const char* names[3] = {"h_cv", "h_xface", "h_yface"};
   for (int f = 0; f < 3; ++f) {
     const int ex = static_cast<int>(fields[f].extent(0)), ey = static_cast<int>(fields[f].extent(1));
     int bad = 0;
-    Kokkos::parallel_reduce("liftoff::Reynolds::check_spacing", policy(ex, ey), Count{fields[f]}, bad);
+    Kokkos::parallel_reduce("liftoff::Reynolds::check_spacing", policy(ex, ey), ReynoldsBadCount{fields[f]}, bad);
     if (bad == 0) continue;
     auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), fields[f]);
     for (int j = 0; j < ey; ++j)
