@@ -4,7 +4,9 @@
 // relaxation on the same system, in the same run.
 //
 //   perf_multigrid [--full] [--threads N] [--sizes 129,257] [--peclet 10] [--eigen-max 513]
-//                  [--relax-max-sweeps 2000] [--reps 3]
+//                  [--relax-max-sweeps 2000] [--reps 3] [--galerkin]
+// Multigrid runs V(1,1) with restriction from A^T (transpose_restriction = true, the setting of
+// the recorded figures); --galerkin uses the solver's default R = P^T.
 // Default sizes 129^2 and 257^2 (ctest); --full: 129^2, 257^2, 513^2 and 1025^2.
 // Figures of merit: time per solve (to a 1e-8 residual reduction from a zero guess), per
 // cycle, and cells x cycles per second. Run once per thread count (--threads 1, --threads 2).
@@ -32,6 +34,7 @@ struct Args {
   int eigen_max = 513;
   int relax_max_sweeps = 2000;
   int reps = 3;
+  bool galerkin = false;  ///< --galerkin: the solver's default R = P^T instead of A^T
 };
 
 std::vector<int> parse_list(const std::string& s) {
@@ -60,6 +63,7 @@ Args parse(int argc, char** argv) {
     else if (s == "--eigen-max") a.eigen_max = std::stoi(next());
     else if (s == "--relax-max-sweeps") a.relax_max_sweeps = std::stoi(next());
     else if (s == "--reps") a.reps = std::stoi(next());
+    else if (s == "--galerkin") a.galerkin = true;
     else if (s.rfind("--kokkos", 0) == 0) continue;
     else {
       std::fprintf(stderr, "perf_multigrid: unknown option %s\n", s.c_str());
@@ -97,6 +101,7 @@ void run(const Args& a) {
     test::build_model_problem(mp, A);
     MultigridOptions opt;
     opt.tolerance = 1e-8;
+    opt.transpose_restriction = !a.galerkin;
     Multigrid mg;
     mg.setup(n, n, opt);
     View2D x("x", n, n);

@@ -26,11 +26,13 @@ struct MultigridOptions {
   double tolerance = 1e-10;  ///< on the residual 2-norm, relative to the initial residual
   /// Factor on each prolonged correction (1: plain Galerkin correction; > 1 over-correction).
   double correction_scale = 1.0;
-  /// V-cycles only: restriction from the transposed operator (Petrov-Galerkin, about twice as
-  /// fast on convective systems); a solve falls back to Galerkin (R = P^T) for good when a cycle
-  /// after the first reduces the residual by less than 2x. W and F cycles always use Galerkin
-  /// (with the transposed restriction they can diverge on graded grids). false: Galerkin.
-  bool transpose_restriction = true;
+  /// false (default): Galerkin, R = P^T. true, V-cycles only: restriction from the transposed
+  /// operator (Petrov-Galerkin): about twice as fast on the convective model systems of the
+  /// tests, but it diverged in the first cycle on a Reynolds Newton system (97 x 81 recessed
+  /// pad, test_reynolds_2d) where Galerkin converges at ~0.06 per cycle. A solve falls back to
+  /// Galerkin for good when a cycle after the first reduces the residual by less than 2x. W and
+  /// F cycles always use Galerkin (with it they diverged on graded grids).
+  bool transpose_restriction = false;
 };
 
 struct MultigridResult {

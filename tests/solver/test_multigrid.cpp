@@ -146,6 +146,7 @@ Convergence converge(const ModelProblem& mp, MultigridOptions::Cycle cycle, int 
   opt.cycle = cycle;
   opt.pre_sweeps = opt.post_sweeps = sweeps;
   opt.tolerance = 1e-8;
+  opt.transpose_restriction = true;  // the targets below are met with it (docs/multigrid.md)
   Multigrid mg;
   mg.setup(mp.nx, mp.ny, opt);
   View2D x("x", mp.nx, mp.ny);  // zero guess: a smooth initial error, the hard case
@@ -161,7 +162,7 @@ Convergence converge(const ModelProblem& mp, MultigridOptions::Cycle cycle, int 
 
 // H^3 jumps of 10^3 between rails and recesses, anisotropy 0.1, Couette convection at cell
 // Peclet numbers from 1e-2 (diffusion-dominated) to 1e3, on 65^2 to 513^2, from a zero guess:
-// the default V(1,1) cycle reduces the residual by at least 5x per cycle (geometric mean,
+// a V(1,1) cycle with restriction from A^T reduces the residual by >= 5x per cycle (mean,
 // including the first cycle, where the boundary values enter the interior residual), and the
 // cycle count to 1e-8 grows by at most 2 across the grids at Pe 1e-2 and 10.
 // KNOWN SHORTFALL (docs/multigrid.md): at Pe 1e3 the count goes 4 -> 9 (65^2 is nearly
