@@ -66,6 +66,7 @@ fetch_kokkos_source() {
   fi
   apt_update
   local work; work=$(mktemp -d "$SRC_ROOT/fetch.XXXXXX")
+  chmod 755 "$work"; chown _apt "$work" 2>/dev/null || true   # apt downloads as user _apt
   say "fetching Debian trilinos source (only packages/kokkos is extracted)" >&2
   (cd "$work" && apt-get source --download-only -qq trilinos >/dev/null)
   local orig; orig=$(ls "$work"/trilinos_*.orig.tar.* | head -n1)
