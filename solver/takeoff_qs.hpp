@@ -1,0 +1,52 @@
+#pragma once
+// Quasi-static take-off velocity (TOV): from rest (zero disk speed: contact alone carries the
+// preload) the disk speed is raised in steps and the steady attitude with contact solved at each
+// (continuation from the previous speed); the TOV is the speed at which the contact force falls to
+// `criterion` x preload (1 % by default, the paper's criterion), located in the first bracketing
+// step by a safeguarded secant (Illinois) on ln(F_c / preload) to `speed_tolerance` (relative).
+// The take-off fly height is the spacing at the first point of interest (the read/write element)
+// at that speed; without points of interest, the minimum spacing.
+#include <string>
+#include <vector>
+
+#include "solver/attitude.hpp"
+#include "solver/case.hpp"
+
+namespace liftoff {
+
+struct TakeoffOptions {
+  double criterion = 0.01;         ///< contact force / preload at take-off
+  double speed_tolerance = 1e-3;   ///< relative width of the final bracket
+  int steps = 12;                  ///< speed steps from 0 to the largest speed
+  /// Largest disk speed of the sweep (m/s); <= 0: the case's largest rpm at its first radius.
+  /// If the slider has not taken off there, the sweep goes on up to 4x that speed.
+  double max_speed_m_s = 0.0;
+  AttitudeOptions attitude;        ///< for every steady solve (stiffness off by default here)
+};
+
+struct TakeoffPoint {
+  double speed_m_s = 0.0, rpm = 0.0;
+  EquilibriumResult eq;
+};
+
+struct TakeoffResult {
+  bool found = false;
+  std::string message;               ///< why not found
+  double take_off_velocity_m_s = 0.0;
+  double take_off_rpm = 0.0;
+  double take_off_fly_height_m = 0.0;  ///< spacing at poi[0] (or the minimum spacing)
+  EquilibriumResult at_take_off;     ///< the steady attitude at the TOV
+  std::vector<TakeoffPoint> sweep;   ///< every solve, in the order done (sorted by speed at exit)
+  int reynolds_solves = 0;
+  double wall_time_s = 0.0;
+};
+
+/// Runs the quasi-static sweep at the case's first radius and skew. The speed is the disk speed
+/// at the slider centre, U = 2 pi r rpm / 60. Never throws for a slider that does not take off:
+/// found = false with a message. Throws InputError for bad input.
+TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt = {});
+
+/// The rpm giving centre speed U at radius r.
+double rpm_for_speed(double speed_m_s, double radius_m);
+
+}  // namespace liftoff

@@ -1,0 +1,162 @@
+// Steady attitude solver (solver/attitude.hpp) on the textbook two-rail taper-flat slider
+// (examples/taper-flat.toml) on coarse grids: force and moment balance at convergence checked by
+// an independent re-evaluation and reduction, fly height against rpm and preload, the zero-speed
+// contact equilibrium, a poor initial guess, the stiffness against a finite difference of the
+// converged loads, and a slider that cannot fly.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "solver/attitude.hpp"
+#include "solver/case_io.hpp"
+#include "tests/test_util.hpp"
+
+namespace liftoff {
+namespace {
+
+constexpr double kGf = 9.80665e-3;
+
+Case taper_flat(int nx = 49, int ny = 33) {
+  Case c = load_case(test::source_path("examples/taper-flat.toml"));
+  c.numerics.grid.nx = nx;
+  c.numerics.grid.ny = ny;
+  c.numerics.grid.x_sections.clear();
+  c.numerics.grid.y_sections.clear();
+  c.numerics.grid.geometry_subsamples = 2;
+  return c;
+}
+
+OperatingPoint op_of(const Case& c, double rpm) {
+  OperatingPoint op = operating_points(c).at(0);
+  op.rpm = rpm;
+  return op;
+}
+
+EquilibriumResult fly(const Case& c, double rpm, double tol = 1e-8, const Attitude* start = nullptr) {
+  AttitudeSolver s;
+  AttitudeOptions o;
+  o.tolerance = tol;
+  o.compute_stiffness = false;
+  s.setup(c, op_of(c, rpm), o);
+  return s.solve(start ? *start : c.initial);
+}
+
+void balance_at_convergence() {
+  const Case c = taper_flat();
+  AttitudeSolver s;
+  AttitudeOptions o;
+  o.tolerance = 1e-9;
+  s.setup(c, op_of(c, 5400.0), o);
+  const EquilibriumResult r = s.solve(c.initial);
+  ASSERT_TRUE(r.converged) << r.message;
+  const double f0 = c.suspension.preload_N, L = c.slider.length_m;
+  // independent: re-evaluate at the returned attitude from ambient pressure, reduce the pressure
+  // again about the load point
+  s.evaluate(r.attitude);
+  const AirForces air = reduce_air_forces(s.grid(), c.air.ambient_pressure_Pa, s.pressure(),
+                                          c.suspension.load_x_m, c.suspension.load_y_m);
+  const AttitudeLoads l = s.evaluate(r.attitude);
+  const double F = air.force_N + l.contact.force_N;
+  EXPECT_NEAR(F, f0, 1e-6 * f0);
+  EXPECT_NEAR(air.pitch_moment_Nm + l.contact.pitch_moment_Nm + l.contact.friction_pitch_moment_Nm +
+                  c.suspension.pitch_torque_Nm,
+              0.0, 1e-6 * f0 * L);
+  EXPECT_NEAR(air.roll_moment_Nm + l.contact.roll_moment_Nm + l.contact.friction_roll_moment_Nm +
+                  c.suspension.roll_torque_Nm,
+              0.0, 1e-6 * f0 * L);
+  // a taper-flat slider flies on positive pressure only, tens of nanometres high, leading edge up
+  EXPECT_GT(r.attitude.fly_height_m, 10e-9);
+  EXPECT_LT(r.attitude.fly_height_m, 300e-9);
+  EXPECT_GT(r.attitude.pitch_rad, 0.0);
+  EXPECT_LT(std::fabs(air.negative_force_N), 0.05 * f0);
+  // symmetric slider, zero skew: roll only from the radial speed gradient, small
+  EXPECT_LT(std::fabs(r.attitude.roll_rad), 0.2 * r.attitude.pitch_rad);
+  // stiffness: the vertical stiffness is positive, and matches a central difference of the
+  // force with a step 5x larger than the solver's (within 3 %)
+  ASSERT_TRUE(r.stiffness_computed);
+  EXPECT_GT(r.stiffness[0][0], 0.0);
+  EXPECT_GT(r.stiffness[1][1], 0.0);  // a pitch-up disturbance meets a pitch-down air moment
+  const double dh = 0.1e-9;
+  Attitude up = r.attitude, dn = r.attitude;
+  up.fly_height_m += dh;
+  dn.fly_height_m -= dh;
+  const double kz = -(s.evaluate(up).air.force_N - s.evaluate(dn).air.force_N) / (2 * dh);
+  EXPECT_NEAR(r.stiffness[0][0], kz, 0.03 * kz);
+}
+
+void fly_height_rises_with_rpm_falls_with_preload() {
+  const Case c = taper_flat();
+  double prev = 0.0;
+  for (double rpm : {3600.0, 5400.0, 8000.0}) {
+    const EquilibriumResult r = fly(c, rpm, 1e-7);
+    ASSERT_TRUE(r.converged) << rpm << ": " << r.message;
+    EXPECT_GT(r.attitude.fly_height_m, prev * 1.05) << rpm;
+    prev = r.attitude.fly_height_m;
+  }
+  prev = 1.0;
+  for (double gf : {2.5, 3.5, 5.0}) {
+    Case d = c;
+    d.suspension.preload_N = gf * kGf;
+    const EquilibriumResult r = fly(d, 5400.0, 1e-7);
+    ASSERT_TRUE(r.converged) << gf << ": " << r.message;
+    EXPECT_LT(r.attitude.fly_height_m, prev * 0.97) << gf;
+    prev = r.attitude.fly_height_m;
+  }
+}
+
+void zero_speed_contact_carries_the_preload() {
+  Case c = taper_flat();
+  c.initial.fly_height_m = 8e-9;
+  c.initial.pitch_rad = 0.0;
+  const EquilibriumResult r = fly(c, 0.0, 1e-9);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_EQ(r.loads.air.force_N, 0.0);
+  EXPECT_NEAR(r.loads.contact.force_N, c.suspension.preload_N, 1e-6 * c.suspension.preload_N);
+  EXPECT_EQ(r.loads.contact.friction_N, 0.0);  // no sliding on a disk at rest
+  // contact alone balances the moments about the load point (the taper shifts the contact
+  // centroid aft of the centre, so the slider tilts a little: well under a microradian per mm)
+  EXPECT_NEAR(r.loads.contact.pitch_moment_Nm, 0.0, 1e-6 * c.suspension.preload_N * c.slider.length_m);
+  EXPECT_NEAR(r.loads.contact.roll_moment_Nm, 0.0, 1e-6 * c.suspension.preload_N * c.slider.length_m);
+  EXPECT_LT(std::fabs(r.attitude.pitch_rad), 5e-6);
+  EXPECT_LT(std::fabs(r.attitude.roll_rad), 1e-7);  // the rails are symmetric in y
+  EXPECT_GT(r.min_spacing_m, 0.5 * c.contact.sigma_m);
+  EXPECT_LT(r.min_spacing_m, 6.0 * c.contact.sigma_m);
+  EXPECT_GT(r.loads.contact.real_area_m2, 0.0);
+}
+
+void poor_initial_guess_reaches_the_same_attitude() {
+  const Case c = taper_flat();
+  const EquilibriumResult good = fly(c, 5400.0, 1e-9);
+  ASSERT_TRUE(good.converged) << good.message;
+  Attitude bad;
+  bad.fly_height_m = 400e-9;
+  bad.pitch_rad = 20e-6;
+  bad.roll_rad = 30e-6;
+  const EquilibriumResult r = fly(c, 5400.0, 1e-9, &bad);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.attitude.fly_height_m, good.attitude.fly_height_m, 1e-3 * good.attitude.fly_height_m);
+  EXPECT_NEAR(r.attitude.pitch_rad, good.attitude.pitch_rad, 1e-3 * good.attitude.pitch_rad);
+}
+
+void slider_that_cannot_fly_stops_with_a_message() {
+  Case c = taper_flat(33, 25);
+  c.contact.model = ContactModel::None;
+  c.suspension.preload_N = 2000 * kGf;  // 2 kgf on a 2 mm slider
+  const auto t0 = std::chrono::steady_clock::now();
+  const EquilibriumResult r = fly(c, 5400.0, 1e-6);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("cannot fly"), std::string::npos) << r.message;
+  EXPECT_LT(secs, 30.0);
+}
+
+}  // namespace
+
+TEST(Attitude, BalanceAtConvergence) { balance_at_convergence(); }
+TEST(Attitude, FlyHeightRisesWithRpmFallsWithPreload) { fly_height_rises_with_rpm_falls_with_preload(); }
+TEST(Attitude, ZeroSpeedContactCarriesThePreload) { zero_speed_contact_carries_the_preload(); }
+TEST(Attitude, PoorInitialGuess) { poor_initial_guess_reaches_the_same_attitude(); }
+TEST(Attitude, CannotFly) { slider_that_cannot_fly_stops_with_a_message(); }
+
+}  // namespace liftoff
