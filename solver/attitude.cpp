@@ -108,6 +108,8 @@ struct AttitudeSolver::Impl {
   // Every point whose spacing the Reynolds solve needs positive (CVs and faces).
   std::vector<PlanePoint> solver_points;
   int solves = 0;
+  long reynolds_iterations = 0;
+  double reynolds_seconds = 0.0;
 
   /// Coulomb friction needs sliding: none on a disk at rest.
   double friction_coefficient() const { return op.rpm > 0.0 ? c.contact.friction_coefficient : 0.0; }
@@ -132,8 +134,10 @@ struct AttitudeSolver::Impl {
     compute_spacing(clr, a, h_cv, h_xf, h_yf);
     AttitudeLoads out;
     if (op.rpm > 0.0) {
-      rey.solve_steady(h_cv, h_xf, h_yf, P);
+      const SolveStats st = rey.solve_steady(h_cv, h_xf, h_yf, P);
       ++solves;
+      reynolds_iterations += st.iterations;
+      reynolds_seconds += st.seconds;
     } else {
       Kokkos::deep_copy(P, 1.0);  // no disk motion: ambient pressure, no air-bearing force
     }
@@ -388,9 +392,11 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
     const double err = loads.error();
     {
       char b[256];
-      std::snprintf(b, sizeof b, "iter %2d: %s, error %.3e (F %.2e, Mp %.2e, Mr %.2e), %d solves",
+      std::snprintf(b, sizeof b,
+                    "iter %2d: %s, error %.3e (F %.2e, Mp %.2e, Mr %.2e), %d solves, %ld Reynolds "
+                    "iterations, %.3f s in Reynolds",
                     it, fmt_attitude(from_scaled(u)).c_str(), err, loads.residual[0], loads.residual[1],
-                    loads.residual[2], m.solves - solves0);
+                    loads.residual[2], m.solves - solves0, m.reynolds_iterations, m.reynolds_seconds);
       note(b);
     }
     res.iterations = it;
