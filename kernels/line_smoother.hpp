@@ -457,6 +457,87 @@ struct DirichletLift {
   }
 };
 
+// ---- BiCGStab acceleration (Multigrid with MultigridOptions::krylov): row-wise vector
+// kernels of the five-point finest level with per-row partial sums (deterministic dots).
+
+/// y = A x (five-point), pw(i) = sum_j w y, pyy(i) = sum_j y y.
+struct KrylovMatVec {
+  StencilFields A;
+  View2D x, y, w;
+  View1D pw, pyy;
+  int nx = 0, ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double sw = 0.0, syy = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      const double v = apply_operator<false>(A, x, nx, ny, i, j);
+      y(i, j) = v;
+      sw += w(i, j) * v;
+      syy += v * v;
+    }
+    pw(i) = sw;
+    pyy(i) = syy;
+  }
+};
+
+/// p = r + beta (p - omega v).
+struct KrylovDirection {
+  View2D p, r, v;
+  double beta = 0.0, omega = 0.0;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    for (int j = 0; j < ny; ++j) p(i, j) = r(i, j) + beta * (p(i, j) - omega * v(i, j));
+  }
+};
+
+/// s = r - alpha v, pss(i) = sum_j s s.
+struct KrylovHalfStep {
+  View2D s, r, v;
+  double alpha = 0.0;
+  View1D pss;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double ss = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      const double val = r(i, j) - alpha * v(i, j);
+      s(i, j) = val;
+      ss += val * val;
+    }
+    pss(i) = ss;
+  }
+};
+
+/// pts(i) = sum_j t s.
+struct KrylovDot {
+  View2D a, b;
+  View1D partial;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double d = 0.0;
+    for (int j = 0; j < ny; ++j) d += a(i, j) * b(i, j);
+    partial(i) = d;
+  }
+};
+
+/// x += alpha ph + omega sh; r = s - omega t; prr(i) = sum r r, prh(i) = sum rhat r.
+struct KrylovUpdate {
+  View2D x, ph, sh, r, s, t, rhat;
+  double alpha = 0.0, omega = 0.0;
+  View1D prr, prh;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double rr = 0.0, rh = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      x(i, j) += alpha * ph(i, j) + omega * sh(i, j);
+      const double v = s(i, j) - omega * t(i, j);
+      r(i, j) = v;
+      rr += v * v;
+      rh += rhat(i, j) * v;
+    }
+    prr(i) = rr;
+    prh(i) = rh;
+  }
+};
+
 /// Counts non-finite values of a field (diagnostics on the failure path only).
 struct CountNonFinite {
   View2D f;

@@ -33,6 +33,11 @@ struct MultigridOptions {
   /// Galerkin for good when a cycle after the first reduces the residual by less than 2x. W and
   /// F cycles always use Galerkin (with it they diverged on graded grids).
   bool transpose_restriction = false;
+  /// true: solve() runs BiCGStab (van der Vorst 1992) right-preconditioned by one cycle of this
+  /// multigrid per preconditioner application (two cycles per iteration; cycles and
+  /// convergence_factor count cycles, history holds the residual after every iteration).
+  /// Robust on the non-symmetric Reynolds Newton systems (docs/multigrid.md). Galerkin only.
+  bool krylov = false;
 };
 
 struct MultigridResult {
@@ -79,6 +84,7 @@ class Multigrid {
     ProlongationWeights Q;  ///< restriction R = Q^T (Q built like P from the transposed stencil)
     StencilFields AT;       ///< transposed stencil (off-diagonals only), for Q
     View1D partial;     ///< per-row sums of squares (deterministic norms)
+    View1D partial2;    ///< second per-row partial (Krylov dots)
     HostView1D host_partial;
   };
 
@@ -99,6 +105,12 @@ class Multigrid {
   void check_residual(double norm, double initial, int cycle_index, const char* where);
   [[noreturn]] void fail_non_finite(int cycle_index, const char* where);
   double host_sum(const View1D& partial, const HostView1D& host, int n) const;
+
+  // BiCGStab (multigrid_solve.cpp), vectors on the finest level (allocated when krylov)
+  MultigridResult solve_krylov(const Stencil5& A, View2D x);
+  void precondition(const View2D& in, const View2D& out);  ///< out = one cycle on A e = in
+  double sum_partial(const View1D& partial);  ///< fixed-order host sum over fine rows
+  View2D kr_, krhat_, kp_, kv_, ks_, kt_, kph_, ksh_;
 
   MultigridOptions options_;
   std::vector<Level> levels_;

@@ -78,7 +78,18 @@ void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
       }
     }
     lev.partial = View1D(tag + ".partial", lx);
+    if (l == 0) lev.partial2 = View1D(tag + ".partial2", lx);
     lev.host_partial = Kokkos::create_mirror_view(lev.partial);
+    if (l == 0 && options.krylov) {
+      kr_ = field(tag, "krylov.r", lx, ly);
+      krhat_ = field(tag, "krylov.rhat", lx, ly);
+      kp_ = field(tag, "krylov.p", lx, ly);
+      kv_ = field(tag, "krylov.v", lx, ly);
+      ks_ = field(tag, "krylov.s", lx, ly);
+      kt_ = field(tag, "krylov.t", lx, ly);
+      kph_ = field(tag, "krylov.phat", lx, ly);
+      ksh_ = field(tag, "krylov.shat", lx, ly);
+    }
     levels_.push_back(lev);
     if (last) break;
     lx = lev.cx == 2 ? lx / 2 + 1 : lx;

@@ -117,6 +117,7 @@ void Multigrid::guard_restriction(const MultigridResult& res) {
 }
 
 MultigridResult Multigrid::solve(const Stencil5& A, View2D x) {
+  if (options_.krylov) return solve_krylov(A, x);
   ProfileRegion region("liftoff::Multigrid::solve");
   Kokkos::fence();
   Kokkos::Timer timer;
@@ -198,6 +199,104 @@ MultigridResult Multigrid::solve_fmg(const Stencil5& A, View2D x) {
     check_residual(norm, res.initial_residual, res.cycles, "cycle");
     guard_restriction(res);
   }
+  finish(res, options_.tolerance, timer);
+  return res;
+}
+
+// ---------------------------------------------------------------- BiCGStab acceleration
+double Multigrid::sum_partial(const View1D& partial) {
+  Level& f = levels_[0];
+  return host_sum(partial, f.host_partial, f.nx);
+}
+
+void Multigrid::precondition(const View2D& in, const View2D& out) {
+  Level& f = levels_[0];
+  const View2D b = f.A.b, x = f.x;
+  f.A.b = in;
+  f.x = out;
+  Kokkos::deep_copy(out, 0.0);
+  cycle(0, options_.cycle);
+  f.A.b = b;
+  f.x = x;
+}
+
+// Right-preconditioned BiCGStab: x = x0 + M^{-1} y, M^{-1} = one multigrid cycle from zero.
+// Breakdown (rho or (rhat, v) = 0) restarts from the current residual.
+MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
+  ProfileRegion region("liftoff::Multigrid::solve_krylov");
+  LIFTOFF_REQUIRE(kr_.data() != nullptr, "Multigrid: krylov solve without krylov setup");
+  Kokkos::fence();
+  Kokkos::Timer timer;
+  bind_fine(A, x);
+  transpose_restriction_ = false;
+  build_hierarchy();
+  Level& f = levels_[0];
+  const int nx = f.nx, ny = f.ny;
+  const RangePolicy rows(0, nx);
+  MultigridResult res;
+  cycle_index_ = 0;
+  res.initial_residual = residual(0);
+  res.history.push_back(res.initial_residual);
+  if (!std::isfinite(res.initial_residual)) fail_non_finite(0, "initial residual");
+  const double target = options_.tolerance * res.initial_residual;
+  double norm = res.initial_residual;
+  bool restart = true;
+  double rho = 1.0, alpha = 1.0, omega = 1.0;
+  int iteration = 0;
+  while (norm > target && res.cycles + 2 <= options_.max_cycles) {
+    if (restart) {  // r = rhat = b - A x, p = v = 0
+      residual(0);
+      Kokkos::deep_copy(kr_, f.r);
+      Kokkos::deep_copy(krhat_, f.r);
+      Kokkos::deep_copy(kp_, 0.0);
+      Kokkos::deep_copy(kv_, 0.0);
+      Kokkos::parallel_for("liftoff::Multigrid::krylov_dot", rows,
+                           KrylovDot{krhat_, kr_, f.partial, ny});
+      rho = sum_partial(f.partial);
+      alpha = omega = 1.0;
+      restart = false;
+      if (rho == 0.0) break;
+      Kokkos::parallel_for("liftoff::Multigrid::krylov_direction", rows,
+                           KrylovDirection{kp_, kr_, kv_, 0.0, 0.0, ny});
+    }
+    cycle_index_ = ++iteration;
+    precondition(kp_, kph_);
+    Kokkos::parallel_for("liftoff::Multigrid::krylov_matvec", rows,
+                         KrylovMatVec{f.A, kph_, kv_, krhat_, f.partial, f.partial2, nx, ny});
+    const double rhat_v = sum_partial(f.partial);
+    if (!std::isfinite(rhat_v)) fail_non_finite(iteration, "BiCGStab iteration");
+    if (rhat_v == 0.0) {
+      restart = true;
+      continue;
+    }
+    alpha = rho / rhat_v;
+    Kokkos::parallel_for("liftoff::Multigrid::krylov_half_step", rows,
+                         KrylovHalfStep{ks_, kr_, kv_, alpha, f.partial, ny});
+    precondition(ks_, ksh_);
+    Kokkos::parallel_for("liftoff::Multigrid::krylov_matvec", rows,
+                         KrylovMatVec{f.A, ksh_, kt_, ks_, f.partial, f.partial2, nx, ny});
+    const double ts = sum_partial(f.partial);
+    const double tt = sum_partial(f.partial2);
+    omega = tt > 0.0 ? ts / tt : 0.0;
+    Kokkos::parallel_for("liftoff::Multigrid::krylov_update", rows,
+                         KrylovUpdate{x, kph_, ksh_, kr_, ks_, kt_, krhat_, alpha, omega,
+                                      f.partial, f.partial2, ny});
+    res.cycles += 2;
+    norm = std::sqrt(sum_partial(f.partial));
+    const double rho_new = sum_partial(f.partial2);
+    res.history.push_back(norm);
+    check_residual(norm, res.initial_residual, iteration, "BiCGStab iteration");
+    if (omega == 0.0 || rho_new == 0.0) {
+      restart = true;
+      continue;
+    }
+    const double beta = (rho_new / rho) * (alpha / omega);
+    rho = rho_new;
+    Kokkos::parallel_for("liftoff::Multigrid::krylov_direction", rows,
+                         KrylovDirection{kp_, kr_, kv_, beta, omega, ny});
+  }
+  // the true residual (the recursion's drifts from it near machine precision)
+  res.history.back() = residual(0);
   finish(res, options_.tolerance, timer);
   return res;
 }

@@ -55,6 +55,7 @@ struct ReynoldsOptions {
     MultigridOptions m;
     m.tolerance = 1e-6;
     m.max_cycles = 60;
+    m.krylov = true;  // BiCGStab + multigrid: <= 0.1 per cycle on the pico Newton systems
     return m;
   }
 };

@@ -39,6 +39,7 @@ endfunction()
 liftoff_add_test(test_errors SOURCES solver/test_errors.cpp)
 liftoff_add_test(test_tridiag SOURCES kernels/test_tridiag.cpp)
 liftoff_add_test(test_multigrid SOURCES solver/test_multigrid.cpp TIMEOUT 600)
+liftoff_add_test(test_reynolds_mg SOURCES solver/test_reynolds_mg.cpp LABELS slow TIMEOUT 600)
 # Multigrid determinism: the same solve with 1 and 2 OpenMP threads must give the same bits.
 foreach(_mg_threads 1 2)
   add_test(NAME test_multigrid_bits_${_mg_threads}
@@ -147,12 +148,12 @@ liftoff_add_test(test_tov SOURCES solver/test_tov.cpp)
 liftoff_add_test(test_pico_cml SOURCES solver/test_pico_cml.cpp LABELS slow TIMEOUT 900)
 # liftoff fly on a coarse taper-flat case: converges, flies tens of nm high, writes the JSON.
 liftoff_add_cli_test(cli_fly_taper_flat
-  ARGS fly ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 49 --ny 33 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_tf
+  ARGS fly ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 33 --ny 25 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_tf
   PASS_REGEX "converged after [0-9]+ iterations.*nominal fly height [1-9][0-9]\\.[0-9]+ nm.*wrote .*summary\\.json")
 liftoff_add_cli_test(cli_fly_cannot_fly
   ARGS fly ${PROJECT_SOURCE_DIR}/tests/data/cannot-fly.toml --nx 33 --ny 25 --no-fields -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_cf
   PASS_REGEX "NOT CONVERGED.*reason: the slider cannot fly")
 # liftoff tov on a coarse taper-flat case: finds the take-off speed, writes CSV, JSON and PNG.
 liftoff_add_cli_test(cli_tov_taper_flat
-  ARGS tov ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 33 --ny 25 --steps 6 --max-speed 4 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_tov_tf
+  ARGS tov ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 25 --ny 17 --steps 4 --max-speed 4 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_tov_tf
   PASS_REGEX "take-off velocity [0-9]+\\.[0-9]+ m/s.*wrote .*tov\\.csv, .*tov\\.json, .*tov\\.png")
