@@ -87,6 +87,11 @@ Command add_fly(CLI::App& app) {
     std::vector<std::string> poi_names;
     for (const auto& p : c.slider.poi) poi_names.push_back(p.name);
 
+    if (c.numerics.grid.adapt != 0)
+      std::printf("note: the case asks for a pressure-adapted grid (iadpt = %d); liftoff does not adapt "
+                  "grids yet and uses the case's %s grid\n",
+                  c.numerics.grid.adapt,
+                  c.numerics.grid.x_sections.empty() && c.numerics.grid.y_sections.empty() ? "uniform" : "graded");
     const std::vector<OperatingPoint> ops = operating_points(c);
     std::vector<EquilibriumResult> results;
     AttitudeSolver solver;
