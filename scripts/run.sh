@@ -10,4 +10,7 @@ lo="${LIFTOFF_BUILD_DIR:-$root/build}/apps/liftoff"
 case_file="$root/examples/nutcracker.toml"   # the bundled default slider
 echo "[run] $lo geometry $case_file -o $out"
 "$lo" geometry "$case_file" -o "$out"
+# Until the take-off driver (issue #6) lands: the steady flying attitude at the design speed.
+echo "[run] $lo fly $case_file -o $out"
+"$lo" fly "$case_file" -o "$out"
 echo "[run] results in $out"
