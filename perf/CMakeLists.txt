@@ -21,5 +21,7 @@ liftoff_add_perf(perf_contact SOURCES perf_contact.cpp)
 liftoff_add_perf(perf_render SOURCES perf_render.cpp)
 # Multigrid vs Eigen SparseLU and single-grid line relaxation (perf/RESULTS.md).
 liftoff_add_perf(perf_multigrid SOURCES perf_multigrid.cpp ARGS --threads 2)
+# Pico steady Reynolds solve: BiCGStab+multigrid vs SparseLU and line relaxation (perf/RESULTS.md).
+liftoff_add_perf(perf_reynolds SOURCES perf_reynolds.cpp ARGS --threads 2)
 # Static attitude: pico to convergence vs CML Air's times, nutcracker quasi-static TOV (perf/RESULTS.md).
 liftoff_add_perf(perf_static SOURCES perf_static.cpp)
