@@ -18,6 +18,7 @@
 #include "solver/geometry.hpp"
 #include "solver/multigrid.hpp"
 #include "solver/reynolds.hpp"
+#include "tests/solver/multigrid_model.hpp"
 #include "tests/test_util.hpp"
 
 namespace liftoff {
@@ -175,7 +176,37 @@ void pico_multigrid_grid_independent(const std::string& run, const std::string& 
   EXPECT_LE(hi - lo, 2) << "cycles to 1e-8 from 65^2 to 513^2";
 }
 
+
+/// Issue #3 (b): the multigrid model system (tests/solver/multigrid_model.hpp: rails/recesses
+/// with an H^3 jump of 10^3, anisotropy 0.1, Couette convection at cell Peclet 10) with the
+/// Reynolds default (Galerkin, BiCGStab-accelerated V(1,1)): <= 0.2 per cycle on 65^2 .. 513^2
+/// and the cycle count to 1e-8 growing by at most 2 (plain Galerkin cycling: 0.27-0.33).
+void model_peclet10_krylov_galerkin() {
+  int fewest = 1000, most = 0;
+  for (int n : {65, 129, 257, 513}) {
+    test::ModelProblem mp;
+    mp.nx = mp.ny = n;
+    mp.peclet_max = 10.0;
+    Stencil5 A;
+    test::build_model_problem(mp, A);
+    MultigridOptions o = ReynoldsOptions::default_multigrid();
+    o.tolerance = 1e-8;
+    Multigrid mg;
+    mg.setup(n, n, o);
+    View2D x("x", n, n);
+    const MultigridResult r = mg.solve(A, x);
+    EXPECT_TRUE(r.converged) << n << "^2";
+    EXPECT_LE(r.convergence_factor, 0.2) << n << "^2";
+    fewest = std::min(fewest, r.cycles);
+    most = std::max(most, r.cycles);
+    std::printf("  model Pe 10 %d^2: %d cycles, factor %.4f\n", n, r.cycles, r.convergence_factor);
+  }
+  EXPECT_LE(most - fewest, 2);
+}
+
 }  // namespace
+
+TEST(ReynoldsMultigrid, ModelPeclet10KrylovGalerkin) { model_peclet10_krylov_galerkin(); }
 
 TEST(ReynoldsMultigrid, PicoGridIndependent) {
   LIFTOFF_REQUIRE_SHARED(run, "reference/cml-samples/pico/run.dat");
