@@ -2,8 +2,11 @@
 // attitude (6.872 nm, 117.28 urad, -2.17 urad; cml-air-pico.md) on 65^2 ... 513^2. Every Newton
 // step's linear system is solved by the multigrid from a zero guess to a 1e-8 relative residual;
 // asserted: the convergence factor per cycle (<= 0.2), grid independence of the cycle count
-// (grows by at most 2 from 65^2 to 513^2), and at 129^2 the multigrid answer against Eigen's
-// SparseLU on the same linearised system (1e-10 relative).
+// (grows by at most 2 from 65^2 to 513^2), and at 129^2 the multigrid answer (solved to 1e-13)
+// against Eigen's SparseLU on the same linearised system (1e-10 relative). Plain SparseLU is
+// itself only good to 1e-9 .. 7e-9 here (Lambda ~ 1e6 makes these matrices ill-conditioned):
+// the reference is SparseLU plus one step of iterative refinement with its own factors; the
+// unrefined difference is printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,7 +31,10 @@ struct StepRecord {
   int cycles = 0;
   double factor = 0.0;
   bool converged = false;
-  double lu_difference = -1.0;  ///< max |x_mg - x_lu| / max |x_lu| (when compared)
+  /// max |x_mg - x_lu| / max |x_lu| (when compared), x_lu = SparseLU with one step of iterative
+  /// refinement (plain SparseLU's own forward error on these systems is 1e-9 .. 7e-9).
+  double lu_difference = -1.0;
+  double lu_unrefined_difference = -1.0;  ///< the same against plain SparseLU (printed)
 };
 
 struct PicoRun {
@@ -124,12 +130,43 @@ PicoRun run_pico(const std::string& run, const std::string& rail, int n, bool co
       for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) md = std::fmax(md, std::fabs(dh(i, j) - lh(i, j)));
       rec.lu_difference = md / scale;
+      // SparseLU's own forward error: one step of iterative refinement, dx = LU^-1 (b - A x_lu).
+      {
+        auto hA = [&](const View2D& v) { return Kokkos::create_mirror_view_and_copy(HostSpace(), v); };
+        auto aP = hA(Acopy.aP), aE = hA(Acopy.aE), aW = hA(Acopy.aW), aN = hA(Acopy.aN),
+             aS = hA(Acopy.aS), b = hA(Acopy.b);
+        auto rb = Kokkos::create_mirror_view(Acopy.b);
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i) {
+            double r = b(i, j) - aP(i, j) * lh(i, j);
+            if (i > 0) r += aW(i, j) * lh(i - 1, j);
+            if (i + 1 < n) r += aE(i, j) * lh(i + 1, j);
+            if (j > 0) r += aS(i, j) * lh(i, j - 1);
+            if (j + 1 < n) r += aN(i, j) * lh(i, j + 1);
+            rb(i, j) = r;
+          }
+        Kokkos::deep_copy(Acopy.b, rb);
+        View2D dx("pico.dx", n, n);
+        lu.solve(Acopy, dx);
+        Kokkos::deep_copy(Acopy.b, b);
+        auto dxh = Kokkos::create_mirror_view_and_copy(HostSpace(), dx);
+        double mr = 0.0;
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i)
+            mr = std::fmax(mr, std::fabs(dh(i, j) - (lh(i, j) + dxh(i, j))));
+        std::printf("  SparseLU: refinement step |dx| / |x| = %.2e; multigrid vs refined %.2e\n",
+                    max_abs_host(dx) / scale, mr / scale);
+        rec.lu_unrefined_difference = rec.lu_difference;
+        rec.lu_difference = mr / scale;
+      }
       if (rec.cycles < 0) Kokkos::deep_copy(x, x_lu);  // keep Newton going to report the rest
     }
     std::printf("  %d^2 step %zu: %d cycles, factor %.4f, history", n, out.steps.size() + 1,
                 rec.cycles, rec.factor);
     for (double h : m.history) std::printf(" %.2e", h);
-    if (compare_lu) std::printf(", vs SparseLU %.2e", rec.lu_difference);
+    if (compare_lu)
+      std::printf(", vs SparseLU %.2e (unrefined %.2e)", rec.lu_difference,
+                  rec.lu_unrefined_difference);
     std::printf("\n");
     out.steps.push_back(rec);
     LinearSolveReport r;
