@@ -75,15 +75,19 @@ Pair integrate(const F& f, double a, double b, double rel, double abs_floor) {
     pieces.push_back(p);
   }
   for (int iter = 0; iter < 4000; ++iter) {
-    Pair tot{0, 0}, etot{0, 0};
+    // The error of each component is measured against the sum of its pieces' magnitudes: the
+    // h-derivative changes sign inside the interval when h < 0, and its signed total can be
+    // far smaller than its parts (a relative test on the total then never passes).
+    Pair tot{0, 0}, etot{0, 0}, mag{0, 0};
     for (const auto& p : pieces)
       for (int q = 0; q < 2; ++q) {
         tot[q] += p.k[q];
         etot[q] += p.e[q];
+        mag[q] += std::fabs(p.k[q]);
       }
     bool ok = true;
     for (int q = 0; q < 2; ++q)
-      if (etot[q] > std::max(rel * std::fabs(tot[q]), abs_floor)) ok = false;
+      if (etot[q] > std::max(rel * mag[q], abs_floor)) ok = false;
     if (ok) return tot;
     // split the piece with the largest relative share of the error
     size_t worst = 0;
@@ -91,7 +95,7 @@ Pair integrate(const F& f, double a, double b, double rel, double abs_floor) {
     for (size_t i = 0; i < pieces.size(); ++i) {
       double e = 0;
       for (int q = 0; q < 2; ++q)
-        e = std::max(e, pieces[i].e[q] / std::max(std::fabs(tot[q]), abs_floor));
+        e = std::max(e, pieces[i].e[q] / std::max(mag[q], abs_floor));
       if (e > we) {
         we = e;
         worst = i;

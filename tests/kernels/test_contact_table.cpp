@@ -246,8 +246,34 @@ void bad_input_and_off() {
   EXPECT_EQ(s.p[0], 0.0);
   EXPECT_EQ(s.a[1], 0.0);
 }
+// 1b. The table builds for any omega_c/sigma, not only the four above: a sign change of the
+//     h-derivative inside the elastic interval once stalled the set-up quadrature (the
+//     Nutcracker-like slider's R = 1 um, Y = 6 GPa gives omega_c/sigma = 7.7).
+void table_builds_for_any_plasticity_index() {
+  const auto h = h_range(-3.0, 6.0, 41);
+  for (int k = 0; k <= 24; ++k) {
+    const double w = 0.05 * std::pow(10.0, 7.3 * k / 24.0);  // 0.05 ... 1e6
+    const Contact c = ref::ceb_case(w);
+    const AsperityContact m(c);
+    EXPECT_LE(m.table_error(), m.accuracy_target()) << "omega_c/sigma = " << w;
+    expect_matches_reference(c, m, h, 1e-6, "CEB sweep");
+  }
+  Contact nut;  // the parameters that failed
+  nut.model = ContactModel::ChangEtsionBogy;
+  nut.sigma_m = 3e-9;
+  nut.density_per_m2 = 1e13;
+  nut.asperity_radius_m = 1e-6;
+  nut.elastic_modulus_Pa = 1e11;
+  nut.poisson_ratio = 0.3;
+  nut.yield_strength_Pa = 6e9;
+  const AsperityContact m(nut);
+  EXPECT_NEAR(m.omega_c_over_sigma(), 7.7, 0.1);
+  expect_matches_reference(nut, m, h, 1e-6, "R = 1 um");
+}
+
 }  // namespace
 
+TEST(ContactTable, BuildsForAnyPlasticityIndex) { table_builds_for_any_plasticity_index(); }
 TEST(ContactTable, MatchesIndependentQuadrature) { table_matches_quadrature(); }
 TEST(ContactTable, ClosedFormsAndGreenwoodWilliamsonLimit) { closed_forms_and_gw_limit(); }
 TEST(ContactTable, ContinuousAndMonotone) { continuous_and_monotone(); }
