@@ -236,7 +236,8 @@ void model_peclet10_krylov_galerkin() {
     EXPECT_LE(r.convergence_factor, 0.2) << n << "^2";
     fewest = std::min(fewest, r.cycles);
     most = std::max(most, r.cycles);
-    std::printf("  model Pe 10 %d^2: %d cycles, factor %.4f\n", n, r.cycles, r.convergence_factor);
+    std::printf("  model Pe 10 %d^2: %d cycles, factor %.4f, %.3f s\n", n, r.cycles,
+                r.convergence_factor, r.seconds);
   }
   EXPECT_LE(most - fewest, 2);
 }
