@@ -7,7 +7,7 @@ function(liftoff_add_perf name)
                                              LIFTOFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name} ${P_ARGS})
   set_tests_properties(${name} PROPERTIES LABELS perf TIMEOUT 600
-    ENVIRONMENT "OMP_PROC_BIND=false")
+    ENVIRONMENT "OMP_PROC_BIND=false;OMP_WAIT_POLICY=passive" RUN_SERIAL TRUE)
 endfunction()
 
 # Geometry rasterisation (reads the CML pico sample, so it needs the rail.dat reader).

@@ -6,6 +6,12 @@ target_compile_definitions(liftoff_test_main PUBLIC
   LIFTOFF_SHARED_DIR="${LIFTOFF_SHARED_DIR}"
   LIFTOFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# ctest runs test executables side by side (-j2 on 2 cores), so each gets one OpenMP thread:
+# two 2-thread tests on 2 cores spend most of their time in OpenMP barriers. Tests that compare
+# thread counts set OMP_NUM_THREADS themselves.
+set(LIFTOFF_TEST_THREADS 1 CACHE STRING "OpenMP threads per test executable under ctest")
+set(LIFTOFF_TEST_ENV "OMP_PROC_BIND=false;OMP_NUM_THREADS=${LIFTOFF_TEST_THREADS};OMP_WAIT_POLICY=passive")
+
 function(liftoff_add_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LABELS;ARGS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -16,7 +22,7 @@ function(liftoff_add_test name)
     set(T_TIMEOUT 300)
   endif()
   set_tests_properties(${name} PROPERTIES LABELS "${_labels}" TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
+    ENVIRONMENT "${LIFTOFF_TEST_ENV}")
 endfunction()
 
 # CLI tests: run the liftoff executable itself (every app runs in ctest).
@@ -24,7 +30,7 @@ function(liftoff_add_cli_test name)
   cmake_parse_arguments(T "" "WILL_FAIL;PASS_REGEX;FAIL_REGEX" "ARGS;LABELS" ${ARGN})
   add_test(NAME ${name} COMMAND $<TARGET_FILE:liftoff_cli> ${T_ARGS})
   set_tests_properties(${name} PROPERTIES LABELS "cli;${T_LABELS}" TIMEOUT 300
-    ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
+    ENVIRONMENT "${LIFTOFF_TEST_ENV}")
   if(T_WILL_FAIL)
     set_tests_properties(${name} PROPERTIES WILL_FAIL TRUE)
   endif()
