@@ -75,12 +75,7 @@ Command add_fly(CLI::App& app) {
   sub->add_flag("-v,--verbose", opt->verbose, "print the Newton log");
   Runner run = [opt]() -> int {
     Case c = load_case(opt->input);
-    if (opt->nx > 0 || opt->ny > 0) {
-      if (opt->nx > 0) c.numerics.grid.nx = opt->nx;
-      if (opt->ny > 0) c.numerics.grid.ny = opt->ny;
-      c.numerics.grid.x_sections.clear();
-      c.numerics.grid.y_sections.clear();
-    }
+    override_grid(c, opt->nx, opt->ny);
     const std::string dir = opt->output_dir.empty() ? c.outputs.directory : opt->output_dir;
     std::filesystem::create_directories(dir);
     const std::string json = opt->json.empty() ? dir + "/summary.json" : opt->json;

@@ -102,13 +102,8 @@ render::ImageRGB8 depth_map(const Slider& s, const Clearance& c, const std::stri
 
 int run_geometry(const GeometryOptions& opt) {
   Case c = load_case(opt.input);
-  GridSpec& spec = c.numerics.grid;
-  if (opt.nx > 0 || opt.ny > 0) {
-    // Sections refer to node indices of the original grid: a new size makes the grid uniform.
-    if (opt.nx > 0 && opt.nx != spec.nx) spec.nx = opt.nx, spec.x_sections.clear();
-    if (opt.ny > 0 && opt.ny != spec.ny) spec.ny = opt.ny, spec.y_sections.clear();
-  }
-  check_grid_memory(c.source_file, spec.nx, spec.ny);
+  override_grid(c, opt.nx, opt.ny);
+  const GridSpec& spec = c.numerics.grid;
   const int subsamples = opt.subsamples > 0 ? opt.subsamples : spec.geometry_subsamples;
   const Slider& s = c.slider;
   // Grid and geometry errors know no file of their own: name the case's.

@@ -82,12 +82,7 @@ Command add_tov(CLI::App& app) {
   sub->add_option("--ny", opt->ny, "grid nodes along y");
   Runner run = [opt]() -> int {
     Case c = load_case(opt->input);
-    if (opt->nx > 0 || opt->ny > 0) {
-      if (opt->nx > 0) c.numerics.grid.nx = opt->nx;
-      if (opt->ny > 0) c.numerics.grid.ny = opt->ny;
-      c.numerics.grid.x_sections.clear();
-      c.numerics.grid.y_sections.clear();
-    }
+    override_grid(c, opt->nx, opt->ny);
     if (!(opt->criterion > 0.0 && opt->criterion < 1.0))
       throw InputError("(command line)", 0, "--criterion", "must lie in (0, 1), got " + std::to_string(opt->criterion));
     if (opt->steps < 2) throw InputError("(command line)", 0, "--steps", "must be at least 2");

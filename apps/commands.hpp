@@ -1,6 +1,10 @@
 #pragma once
 // Each subcommand registers itself on the top-level CLI11 app and returns a runner.
 #include <CLI/CLI.hpp>
+#include <string>
+
+#include "solver/case.hpp"
+#include "solver/grid.hpp"
 #include <functional>
 #include <vector>
 
@@ -11,6 +15,16 @@ struct Command {
   CLI::App* sub = nullptr;
   Runner run;
 };
+
+/// --nx/--ny of the commands: a new size on an axis makes that axis uniform (the case's grid
+/// sections refer to node indices of the original size); the other axis is kept. The result is
+/// checked against the machine's memory.
+inline void override_grid(Case& c, int nx, int ny) {
+  GridSpec& spec = c.numerics.grid;
+  if (nx > 0 && nx != spec.nx) spec.nx = nx, spec.x_sections.clear();
+  if (ny > 0 && ny != spec.ny) spec.ny = ny, spec.y_sections.clear();
+  check_grid_memory(c.source_file, spec.nx, spec.ny);
+}
 
 // add_*: one per subcommand file in apps/ (apps/cmd_NAME.cpp defines add_NAME).
 // Each registers its CLI11 subcommand on `app` and returns the runner to call when it was parsed.
