@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "perf/perf_args.hpp"
 #include "solver/multigrid.hpp"
 #include "tests/solver/multigrid_model.hpp"
 
@@ -37,38 +38,19 @@ struct Args {
   bool galerkin = false;  ///< --galerkin: the solver's default R = P^T instead of A^T
 };
 
-std::vector<int> parse_list(const std::string& s) {
-  std::vector<int> v;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) v.push_back(std::stoi(item));
-  return v;
-}
-
 Args parse(int argc, char** argv) {
   Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string s = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "perf_multigrid: %s needs a value\n", s.c_str());
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (s == "--full") a.full = true;
-    else if (s == "--threads") a.threads = std::stoi(next());
-    else if (s == "--sizes") a.sizes = parse_list(next());
-    else if (s == "--peclet") a.peclet = std::stod(next());
-    else if (s == "--eigen-max") a.eigen_max = std::stoi(next());
-    else if (s == "--relax-max-sweeps") a.relax_max_sweeps = std::stoi(next());
-    else if (s == "--reps") a.reps = std::stoi(next());
-    else if (s == "--galerkin") a.galerkin = true;
-    else if (s.rfind("--kokkos", 0) == 0) continue;
-    else {
-      std::fprintf(stderr, "perf_multigrid: unknown option %s\n", s.c_str());
-      std::exit(2);
-    }
+  perf::ArgReader args(argc, argv, "perf_multigrid");
+  while (args.next()) {
+    if (args.is("--full")) a.full = true;
+    else if (args.is("--threads")) a.threads = args.int_value();
+    else if (args.is("--sizes")) a.sizes = args.int_list();
+    else if (args.is("--peclet")) a.peclet = args.double_value();
+    else if (args.is("--eigen-max")) a.eigen_max = args.int_value();
+    else if (args.is("--relax-max-sweeps")) a.relax_max_sweeps = args.int_value();
+    else if (args.is("--reps")) a.reps = args.int_value();
+    else if (args.is("--galerkin")) a.galerkin = true;
+    else args.unknown();
   }
   if (a.sizes.empty()) a.sizes = a.full ? std::vector<int>{129, 257, 513, 1025} : std::vector<int>{129, 257};
   return a;

@@ -22,6 +22,7 @@
 #include "solver/direct_solver.hpp"
 #include "solver/error.hpp"
 #include "solver/geometry.hpp"
+#include "perf/perf_args.hpp"
 #include "solver/multigrid.hpp"
 #include "solver/reynolds.hpp"
 
@@ -37,34 +38,16 @@ struct Args {
   int relax_max_sweeps = 2000;
 };
 
-std::vector<int> parse_list(const std::string& s) {
-  std::vector<int> v;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) v.push_back(std::stoi(item));
-  return v;
-}
-
 Args parse(int argc, char** argv) {
   Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string s = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "perf_reynolds: %s needs a value\n", s.c_str());
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (s == "--full") a.full = true;
-    else if (s == "--threads") a.threads = std::stoi(next());
-    else if (s == "--sizes") a.sizes = parse_list(next());
-    else if (s == "--eigen-max") a.eigen_max = std::stoi(next());
-    else if (s == "--relax-max-sweeps") a.relax_max_sweeps = std::stoi(next());
-    else {
-      std::fprintf(stderr, "perf_reynolds: unknown argument %s\n", s.c_str());
-      std::exit(2);
-    }
+  perf::ArgReader args(argc, argv, "perf_reynolds");
+  while (args.next()) {
+    if (args.is("--full")) a.full = true;
+    else if (args.is("--threads")) a.threads = args.int_value();
+    else if (args.is("--sizes")) a.sizes = args.int_list();
+    else if (args.is("--eigen-max")) a.eigen_max = args.int_value();
+    else if (args.is("--relax-max-sweeps")) a.relax_max_sweeps = args.int_value();
+    else args.unknown();
   }
   if (a.sizes.empty())
     a.sizes = a.full ? std::vector<int>{129, 257, 513, 1025} : std::vector<int>{129, 257};

@@ -1,0 +1,53 @@
+#pragma once
+// Command-line reading shared by the benchmarks: `ArgReader args(argc, argv, "perf_x");
+// while (args.next()) { if (args.is("--full")) ...; else if (args.is("--threads")) n = args.int_value(); }`
+// Kokkos' own --kokkos-* options are passed over (Kokkos::initialize reads them).
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace liftoff::perf {
+
+class ArgReader {
+ public:
+  ArgReader(int argc, char** argv, const char* program) : argc_(argc), argv_(argv), program_(program) {}
+  /// Advances to the next option not meant for Kokkos; false at the end.
+  bool next() {
+    while (++k_ < argc_) {
+      cur_ = argv_[k_];
+      if (cur_.rfind("--kokkos", 0) != 0) return true;
+    }
+    return false;
+  }
+  bool is(const char* name) const { return cur_ == name; }
+  std::string value() {
+    if (k_ + 1 >= argc_) die(cur_ + " needs a value");
+    return argv_[++k_];
+  }
+  int int_value() { return std::stoi(value()); }
+  double double_value() { return std::stod(value()); }
+  /// A comma-separated list of integers ("129,257").
+  std::vector<int> int_list() {
+    std::vector<int> v;
+    std::stringstream in(value());
+    std::string item;
+    while (std::getline(in, item, ',')) v.push_back(std::stoi(item));
+    return v;
+  }
+  [[noreturn]] void unknown() const { die("unknown option " + cur_); }
+
+ private:
+  [[noreturn]] void die(const std::string& msg) const {
+    std::fprintf(stderr, "%s: %s\n", program_, msg.c_str());
+    std::exit(2);
+  }
+  int argc_;
+  char** argv_;
+  const char* program_;
+  int k_ = 0;
+  std::string cur_;
+};
+
+}  // namespace liftoff::perf
