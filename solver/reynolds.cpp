@@ -198,12 +198,10 @@ double ReynoldsSolver::residual_l2() const {
   return std::sqrt(s);
 }
 
-double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
-                                     ConstView2D P) {
-  check_spacing(h_cv, h_xface, h_yface);
+ReynoldsAssemble ReynoldsSolver::make_assemble(ConstView2D h_cv, ConstView2D h_xface,
+                                               ConstView2D h_yface, double sq0) const {
   ReynoldsAssemble f;
   f.ff = ff_.device;
-  f.P = P;
   f.h_cv = h_cv;
   f.h_xf = h_xface;
   f.h_yf = h_yface;
@@ -218,12 +216,21 @@ double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, Cons
   f.aP = A_.aP; f.aE = A_.aE; f.aW = A_.aW; f.aN = A_.aN; f.aS = A_.aS; f.b = A_.b;
   f.R = R_;
   f.inv_hm = 1.0 / hm_;
-  f.sq0 = 0.0;
+  f.sq0 = sq0;
   f.nx = nx_;
   f.ny = ny_;
   f.scheme = scheme_code(opt_.scheme);
-  f.newton = false;
+  f.newton = opt_.method == NonlinearMethod::Newton;
   f.y_zero_flux = opt_.y_boundary == YBoundary::ZeroFlux;
+  return f;
+}
+
+double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
+                                     ConstView2D P) {
+  check_spacing(h_cv, h_xface, h_yface);
+  ReynoldsAssemble f = make_assemble(h_cv, h_xface, h_yface, 0.0);
+  f.P = P;
+  f.newton = false;
   f.assemble = false;
   Kokkos::parallel_for("liftoff::Reynolds::residual", policy(nx_, ny_), f);
   return residual_l2();
@@ -286,28 +293,7 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
                             ReynoldsBadCount{P}, bad);
     if (bad > 0) fail_at_bad_node(P, 0, "non-positive or non-finite initial pressure");
   }
-  ReynoldsAssemble f;
-  f.ff = ff_.device;
-  f.h_cv = h_cv;
-  f.h_xf = h_xface;
-  f.h_yf = h_yface;
-  f.lam_x = bn_.lambda_xface;
-  f.lam_y = bn_.lambda_yface;
-  f.len_x = len_x_;
-  f.geo_x = geo_x_;
-  f.len_y = len_y_;
-  f.geo_y = geo_y_;
-  f.area = area_;
-  f.sold = sold_;
-  f.aP = A_.aP; f.aE = A_.aE; f.aW = A_.aW; f.aN = A_.aN; f.aS = A_.aS; f.b = A_.b;
-  f.R = R_;
-  f.inv_hm = 1.0 / hm_;
-  f.sq0 = sq0;
-  f.nx = nx_;
-  f.ny = ny_;
-  f.scheme = scheme_code(opt_.scheme);
-  f.newton = opt_.method == NonlinearMethod::Newton;
-  f.y_zero_flux = opt_.y_boundary == YBoundary::ZeroFlux;
+  const ReynoldsAssemble f = make_assemble(h_cv, h_xface, h_yface, sq0);
   const MDPolicy2D pol = policy(nx_, ny_);
   const View2D dP = dP_, Pt = Ptrial_;
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "kernels/reynolds_stencil.hpp"
 #include "solver/bearing.hpp"
 #include "solver/case.hpp"
 #include "solver/direct_solver.hpp"
@@ -121,6 +122,9 @@ class ReynoldsSolver {
   double reference_height_m() const { return hm_; }
 
  private:
+  /// The assembly/residual functor with every field but P, newton and assemble set.
+  ReynoldsAssemble make_assemble(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
+                                 double sq0) const;
   SolveStats solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, double sq0,
                         View2D P);
   void check_spacing(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface) const;
