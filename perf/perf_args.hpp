@@ -2,6 +2,7 @@
 // Command-line reading shared by the benchmarks: `ArgReader args(argc, argv, "perf_x");
 // while (args.next()) { if (args.is("--full")) ...; else if (args.is("--threads")) n = args.int_value(); }`
 // Kokkos' own --kokkos-* options are passed over (Kokkos::initialize reads them).
+#include <Kokkos_Core.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -49,5 +50,16 @@ class ArgReader {
   int k_ = 0;
   std::string cur_;
 };
+
+/// Kokkos::initialize with a thread count (0: Kokkos' default), for benchmarks that compare
+/// 1 and 2 threads in separate runs.
+inline void initialize_kokkos(const char* argv0, int threads) {
+  std::vector<std::string> kargs{argv0};
+  if (threads > 0) kargs.push_back("--kokkos-threads=" + std::to_string(threads));
+  std::vector<char*> kargv;
+  for (std::string& s : kargs) kargv.push_back(s.data());
+  int kargc = static_cast<int>(kargv.size());
+  Kokkos::initialize(kargc, kargv.data());
+}
 
 }  // namespace liftoff::perf

@@ -154,12 +154,7 @@ void run(const Args& a) {
 
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
-  std::vector<std::string> kargs{argv[0]};
-  if (a.threads > 0) kargs.push_back("--kokkos-threads=" + std::to_string(a.threads));
-  std::vector<char*> kargv;
-  for (std::string& s : kargs) kargv.push_back(s.data());
-  int kargc = static_cast<int>(kargv.size());
-  Kokkos::initialize(kargc, kargv.data());
+  perf::initialize_kokkos(argv[0], a.threads);
   int rc = 0;
   try {
     run(a);
