@@ -387,6 +387,23 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
     Kokkos::deep_copy(m.P, m.P_base);
   };
 
+  // Moves to `at`, warm-started from the accepted pressure; on a failed Reynolds solve leaves
+  // res.message (prefix + the error) and returns false.
+  auto move_to = [&](const Attitude& at, const char* failure_prefix) -> bool {
+    Kokkos::deep_copy(m.P, m.P_base);
+    try {
+      loads = m.evaluate(at);
+    } catch (const InputError&) {
+      throw;
+    } catch (const Error& e) {
+      res.message = std::string(failure_prefix) + e.what();
+      return false;
+    }
+    u = to_scaled(at);
+    Kokkos::deep_copy(m.P_base, m.P);
+    return true;
+  };
+
   Eigen::Matrix3d Jr = Eigen::Matrix3d::Zero(), Jphys = Eigen::Matrix3d::Zero();
   for (int it = 0;; ++it) {
     const double err = loads.error();
@@ -422,18 +439,10 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
       }
       Attitude at = acur;
       at.fly_height_m -= 0.7 * (least - m.opt.spacing_floor_m);
-      Kokkos::deep_copy(m.P, m.P_base);
-      try {
-        loads = m.evaluate(at);
-      } catch (const InputError&) {
-        throw;
-      } catch (const Error& e) {
-        res.message = std::string("Reynolds solve failed while descending: ") + e.what();
+      if (!move_to(at, "Reynolds solve failed while descending: ")) {
         failed = true;
         break;
       }
-      u = to_scaled(at);
-      Kokkos::deep_copy(m.P_base, m.P);
       continue;
     }
     descending = false;
@@ -553,18 +562,10 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
         } else {
           at.fly_height_m += 0.5 * std::max(acur.fly_height_m, 1e-9);
         }
-        Kokkos::deep_copy(m.P, m.P_base);
-        try {
-          loads = m.evaluate(at);
-        } catch (const InputError&) {
-          throw;
-        } catch (const Error& e) {
-          res.message = std::string("line search failed and the fallback step too: ") + e.what();
+        if (!move_to(at, "line search failed and the fallback step too: ")) {
           failed = true;
           break;
         }
-        u = to_scaled(at);
-        Kokkos::deep_copy(m.P_base, m.P);
         descending = true;
         note("line search failed: fallback step along h to " + fmt_attitude(at));
       }
