@@ -150,6 +150,8 @@ liftoff_add_cli_test(cli_convert_malformed_message
 # Static attitude (solver/attitude.cpp, apps/cmd_fly.cpp): taper-flat slider on coarse grids.
 liftoff_add_test(test_attitude SOURCES solver/test_attitude.cpp)
 liftoff_add_test(test_tov SOURCES solver/test_tov.cpp)
+# Sweeps (solver/sweep.hpp): spec parsing, points, --set on case fields, resume, Monte Carlo.
+liftoff_add_test(test_sweep SOURCES solver/test_sweep.cpp)
 # Agreement with CML Air on the pico sample at 193 x 193 (a few minutes on 2 cores).
 liftoff_add_test(test_pico_cml SOURCES solver/test_pico_cml.cpp LABELS slow TIMEOUT 900)
 # liftoff fly on a coarse taper-flat case: converges, flies tens of nm high, writes the JSON.
