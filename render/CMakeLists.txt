@@ -3,6 +3,7 @@
 target_sources(liftoff PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/png.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/colormap.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plot.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/synthetic_run.cpp
 )
 

@@ -65,6 +65,7 @@ liftoff_add_test(test_reynolds_2d SOURCES solver/test_reynolds_2d.cpp)
 liftoff_add_test(test_grid SOURCES solver/test_grid.cpp)
 liftoff_add_test(test_geometry SOURCES solver/test_geometry.cpp)
 liftoff_add_test(test_png SOURCES render/test_png.cpp)
+liftoff_add_test(test_plot SOURCES render/test_plot.cpp)
 liftoff_add_test(test_snapshot SOURCES solver/test_snapshot.cpp)
 # OSMesa renderer: reference images (tests/data/render_*.png), colour-map ends, determinism;
 # skips with the reason when built without OSMesa.
