@@ -33,4 +33,6 @@ Command add_geometry(CLI::App& app);
 Command add_fly(CLI::App& app);
 Command add_tov(CLI::App& app);
 Command add_render(CLI::App& app);
+Command add_sweep(CLI::App& app);        // apps/cmd_sweep.cpp: sweep and Monte Carlo studies
+Command add_sweep_point(CLI::App& app);  // apps/cmd_sweep.cpp: hidden, one point (worker process)
 }  // namespace liftoff::app

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   commands.push_back(liftoff::app::add_fly(app));
   commands.push_back(liftoff::app::add_tov(app));
   commands.push_back(liftoff::app::add_render(app));
+  commands.push_back(liftoff::app::add_sweep(app));
+  commands.push_back(liftoff::app::add_sweep_point(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -25,3 +25,7 @@ liftoff_add_perf(perf_multigrid SOURCES perf_multigrid.cpp ARGS --threads 2)
 liftoff_add_perf(perf_reynolds SOURCES perf_reynolds.cpp ARGS --threads 2)
 # Static attitude: pico to convergence vs CML Air's times, nutcracker quasi-static TOV (perf/RESULTS.md).
 liftoff_add_perf(perf_static SOURCES perf_static.cpp)
+# Sweep throughput: points per minute at --jobs 1 and 2 through the liftoff executable (perf/RESULTS.md).
+liftoff_add_perf(perf_sweep SOURCES perf_sweep.cpp)
+target_compile_definitions(perf_sweep PRIVATE LIFTOFF_CLI="$<TARGET_FILE:liftoff_cli>")
+add_dependencies(perf_sweep liftoff_cli)

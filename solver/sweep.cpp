@@ -308,7 +308,11 @@ SweepPointResult compute_sweep_point(const Case& c, const SweepSpec& spec) {
       r.take_off_rpm = t.take_off_rpm;
       r.take_off_fly_height_m = t.take_off_fly_height_m;
     } else {
-      r.status = "no-take-off";
+      // "no-take-off": every steady solve converged and the slider stayed in contact (or was
+      // already flying); a solve that did not converge is a failure of the point
+      bool all_converged = !t.sweep.empty();
+      for (const auto& p : t.sweep) all_converged = all_converged && p.eq.converged;
+      r.status = all_converged ? "no-take-off" : "failed";
       r.message = t.message;
     }
   } catch (const std::exception& e) {

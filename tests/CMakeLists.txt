@@ -153,6 +153,26 @@ liftoff_add_test(test_attitude SOURCES solver/test_attitude.cpp)
 liftoff_add_test(test_tov SOURCES solver/test_tov.cpp)
 # Sweeps (solver/sweep.hpp): spec parsing, points, --set on case fields, resume, Monte Carlo.
 liftoff_add_test(test_sweep SOURCES solver/test_sweep.cpp)
+# The paper's six sweeps, coarse (2 points each at 49 x 49): TOV trend signs (docs/study.md).
+liftoff_add_test(test_sweep_trends SOURCES solver/test_sweep_trends.cpp)
+# liftoff sweep: the documented CSV header, --jobs 2 gives the table of --jobs 1, another spec in
+# the same folder is refused; with MPI, 2 ranks give the serial table; bad --set is an input error.
+add_test(NAME cli_sweep_jobs COMMAND ${CMAKE_COMMAND} -DLIFTOFF=$<TARGET_FILE:liftoff_cli>
+  -DCASE=${PROJECT_SOURCE_DIR}/examples/taper-flat.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_jobs -DMODE=jobs
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/sweep_check.cmake)
+set_tests_properties(cli_sweep_jobs PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "${LIFTOFF_TEST_ENV}")
+if(LIFTOFF_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cli_sweep_mpi COMMAND ${CMAKE_COMMAND} -DLIFTOFF=$<TARGET_FILE:liftoff_cli>
+    -DCASE=${PROJECT_SOURCE_DIR}/examples/taper-flat.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_mpi -DMODE=mpi
+    -DMPIEXEC=${MPIEXEC_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/sweep_check.cmake)
+  set_tests_properties(cli_sweep_mpi PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "${LIFTOFF_TEST_ENV}")
+endif()
+liftoff_add_cli_test(cli_sweep_bad_set
+  ARGS sweep ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --set crown_nm=1:2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad
+  PASS_REGEX "input error: .*--set crown_nm=1:2.*lo:hi:step")
+liftoff_add_cli_test(cli_sweep_bad_field
+  ARGS sweep ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --set slider.crown_um=1,2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_badf
+  PASS_REGEX "input error: .*--set slider.crown_um=1.*crown_um")
 # Agreement with CML Air on the pico sample at 193 x 193 (a few minutes on 2 cores).
 liftoff_add_test(test_pico_cml SOURCES solver/test_pico_cml.cpp LABELS slow TIMEOUT 900)
 # liftoff fly on a coarse taper-flat case: converges, flies tens of nm high, writes the JSON.

@@ -4,6 +4,8 @@
 // and the statistics against hand-computed values.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>

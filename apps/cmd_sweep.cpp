@@ -1,0 +1,559 @@
+// liftoff sweep CASE --set NAME=lo:hi:step|v1,v2 [--set ...] [--zip] [-o DIR] [--jobs N] [--nx --ny]
+// liftoff sweep CASE --monte-carlo N --vary NAME=normal(m,s)|uniform(a,b) [--vary ...] [--seed S]
+// Parameter studies (docs/sweep.md): each point is one take-off computation (solver/sweep.hpp:
+// compute_sweep_point); the table DIR/sweep.csv + DIR/sweep.json is rewritten as each point ends
+// and a rerun resumes it. Points run in this process (--jobs 1), in worker processes (--jobs N:
+// this executable re-run through posix_spawn with the hidden `sweep-point` subcommand; no fork()
+// after Kokkos/OpenMP started), or over MPI ranks (mpirun -np N, when built with MPI).
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#if LIFTOFF_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "apps/commands.hpp"
+#include "render/plot.hpp"
+#include "solver/case_io.hpp"
+#include "solver/error.hpp"
+#include "solver/sweep.hpp"
+
+extern char** environ;
+
+namespace liftoff::app {
+
+namespace {
+
+struct SweepOptions {
+  std::string input, output_dir;
+  std::vector<std::string> set, vary;
+  bool zip = false, resume = false, fresh = false, mpi = false, dynamic = false, no_plots = false;
+  int jobs = 1, nx = 0, ny = 0, monte_carlo = 0, steps = 12;
+  unsigned long long seed = 1;
+  double criterion = 0.01, max_speed = 0.0;
+};
+
+struct PointOptions {
+  std::string case_file, result_file;
+  bool dynamic = false;
+  int steps = 12;
+  double criterion = 0.01, max_speed = 0.0;
+};
+
+std::string g17(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+std::string describe(const SweepRun& run, int i) {
+  std::string s;
+  for (size_t c = 0; c < run.columns().size(); ++c)
+    s += (c ? " " : "") + run.columns()[c] + "=" + run.points()[i][c];
+  return s;
+}
+
+void report(const SweepRun& run, const SweepPointResult& r, int done, int total) {
+  if (r.status == "ok")
+    std::printf("[%d/%d] %s: TOV %.4f m/s, take-off fly height %.3f nm (%.2f s)\n", done, total,
+                describe(run, r.index).c_str(), r.take_off_velocity_m_s, r.take_off_fly_height_m * 1e9,
+                r.wall_time_s);
+  else
+    std::printf("[%d/%d] %s: %s: %s\n", done, total, describe(run, r.index).c_str(), r.status.c_str(),
+                r.message.c_str());
+  std::fflush(stdout);
+}
+
+// ---------------------------------------------------------------- worker processes
+
+/// Runs the pending points in up to `jobs` worker processes at a time, each computing one point
+/// from a case file in DIR/work/ and writing its result JSON there.
+void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
+  const std::string work = run.json_path().substr(0, run.json_path().size() - 10) + "/work";
+  std::filesystem::create_directories(work);
+  // threads per worker: jobs x threads <= the thread budget (OMP_NUM_THREADS, else the cores)
+  int budget = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (const char* e = std::getenv("OMP_NUM_THREADS"); e && std::atoi(e) > 0) budget = std::atoi(e);
+  const int threads = std::max(1, budget / jobs);
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0) env.emplace_back(*e);
+  env.push_back("OMP_NUM_THREADS=" + std::to_string(threads));
+  std::vector<char*> envp;
+  for (auto& s : env) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  std::printf("%d worker processes, %d OpenMP thread%s each\n", jobs, threads, threads == 1 ? "" : "s");
+
+  const std::vector<int> pending = run.pending();
+  const int total = static_cast<int>(run.points().size());
+  int done = total - static_cast<int>(pending.size());
+  std::map<pid_t, int> running;
+  std::map<int, std::chrono::steady_clock::time_point> started;
+  size_t next = 0;
+  auto file = [&](int i, const char* ext) { return work + "/point_" + std::to_string(i) + ext; };
+  auto failed = [&](int i, const std::string& msg) {
+    SweepPointResult r;
+    r.index = i;
+    r.status = "failed";
+    r.message = msg;
+    r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[i]).count();
+    return r;
+  };
+  auto finish = [&](const SweepPointResult& r) {
+    run.record(r);
+    report(run, r, ++done, total);
+  };
+  while (next < pending.size() || !running.empty()) {
+    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
+      const int i = pending[next++];
+      started[i] = std::chrono::steady_clock::now();
+      Case c;
+      try {
+        c = run.case_for(i);
+      } catch (const std::exception& e) {
+        finish(failed(i, e.what()));
+        continue;
+      }
+      write_file_atomic(file(i, ".toml"), write_case_toml(c));
+      std::filesystem::remove(file(i, ".json"));
+      std::vector<std::string> args = {"liftoff", "sweep-point", file(i, ".toml"), file(i, ".json"),
+                                       "--criterion", g17(o.criterion), "--steps", std::to_string(o.steps),
+                                       "--max-speed", g17(o.max_speed)};
+      if (o.dynamic) args.push_back("--dynamic");
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      posix_spawn_file_actions_t fa;
+      posix_spawn_file_actions_init(&fa);
+      const std::string log = file(i, ".log");
+      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+      pid_t pid = 0;
+      const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), envp.data());
+      posix_spawn_file_actions_destroy(&fa);
+      if (rc != 0) {
+        finish(failed(i, std::string("cannot start a worker process: ") + std::strerror(rc)));
+        continue;
+      }
+      running[pid] = i;
+    }
+    if (running.empty()) continue;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) throw Error(std::string("waitpid: ") + std::strerror(errno));
+    auto it = running.find(pid);
+    if (it == running.end()) continue;  // not one of ours
+    const int i = it->second;
+    running.erase(it);
+    SweepPointResult r;
+    bool have = false;
+    try {
+      std::ifstream f(file(i, ".json"));
+      if (f) {
+        nlohmann::json j;
+        f >> j;
+        r = point_result_from_json(j);
+        r.index = i;
+        have = true;
+      }
+    } catch (const std::exception&) {
+      have = false;
+    }
+    if (!have) {
+      std::string tail;
+      {
+        std::ifstream lf(file(i, ".log"));
+        std::string line;
+        while (std::getline(lf, line))
+          if (!line.empty()) tail = line;
+      }
+      std::string why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                                            : "exit status " + std::to_string(WEXITSTATUS(status));
+      r = failed(i, "the worker process ended without a result (" + why + ")" +
+                        (tail.empty() ? std::string() : ": " + tail));
+    }
+    finish(r);
+    if (have) {
+      std::filesystem::remove(file(i, ".toml"));
+      std::filesystem::remove(file(i, ".json"));
+      std::filesystem::remove(file(i, ".log"));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::remove(work, ec);  // only when empty: failed points keep their case and log
+}
+
+// ---------------------------------------------------------------- MPI
+
+bool mpi_requested(const SweepOptions& o) {
+  if (o.mpi) return true;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* e = std::getenv(v); e && std::atoi(e) > 1) return true;
+  return false;
+}
+
+#if LIFTOFF_HAVE_MPI
+/// Static round-robin over the ranks; rank 0 computes its share too and records every result.
+int run_with_mpi(const SweepSpec& spec, const Case& base, const std::string& dir, SweepRun::Resume resume,
+                 bool& is_root) {
+  int inited = 0;
+  MPI_Initialized(&inited);
+  if (!inited) MPI_Init(nullptr, nullptr);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  is_root = rank == 0;
+  std::unique_ptr<SweepRun> run;
+  std::string error;
+  try {
+    run = std::make_unique<SweepRun>(spec, base, dir, rank == 0 ? resume : SweepRun::Resume::Worker);
+    if (rank == 0 && !run->pending().empty()) (void)run->case_for(run->pending().front());
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  // rank 0 decides what is pending (it read the folder); everyone gets the same list
+  int n = 0;
+  std::vector<int> pending;
+  if (rank == 0 && error.empty()) pending = run->pending(), n = static_cast<int>(pending.size());
+  if (rank == 0 && !error.empty()) n = -1;
+  MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (n < 0) {
+    MPI_Finalize();
+    if (rank == 0) throw InputError("(command line)", 0, "sweep", error);
+    return 2;
+  }
+  if (!error.empty()) throw Error("rank " + std::to_string(rank) + ": " + error);
+  pending.resize(n);
+  MPI_Bcast(pending.data(), n, MPI_INT, 0, MPI_COMM_WORLD);
+  const int total = static_cast<int>(run->points().size());
+  int done = total - n;
+  if (rank == 0)
+    std::printf("%d MPI ranks, %d points to compute (%d resumed)\n", size, n, run->resumed_count());
+  auto compute = [&](int i) {
+    SweepPointResult r;
+    try {
+      r = compute_sweep_point(run->case_for(i), spec);
+    } catch (const std::exception& e) {
+      r.status = "failed";
+      r.message = e.what();
+    }
+    r.index = i;
+    return r;
+  };
+  auto receive_one = [&](bool block) {
+    int flag = 0;
+    MPI_Status st;
+    if (block)
+      MPI_Probe(MPI_ANY_SOURCE, 1, MPI_COMM_WORLD, &st), flag = 1;
+    else
+      MPI_Iprobe(MPI_ANY_SOURCE, 1, MPI_COMM_WORLD, &flag, &st);
+    if (!flag) return false;
+    int len = 0;
+    MPI_Get_count(&st, MPI_CHAR, &len);
+    std::string text(static_cast<size_t>(len), '\0');
+    MPI_Recv(text.data(), len, MPI_CHAR, st.MPI_SOURCE, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    const SweepPointResult r = point_result_from_json(nlohmann::json::parse(text));
+    run->record(r);
+    report(*run, r, ++done, total);
+    return true;
+  };
+  int mine_left_elsewhere = 0;
+  for (int k = 0; k < n; ++k)
+    if (k % size != 0) ++mine_left_elsewhere;
+  for (int k = rank; k < n; k += size) {
+    const SweepPointResult r = compute(pending[k]);
+    if (rank == 0) {
+      run->record(r);
+      report(*run, r, ++done, total);
+      while (mine_left_elsewhere > 0 && receive_one(false)) --mine_left_elsewhere;
+    } else {
+      const std::string text = point_result_json(r).dump();
+      MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, 1, MPI_COMM_WORLD);
+    }
+  }
+  if (rank == 0) {
+    while (mine_left_elsewhere > 0 && receive_one(true)) --mine_left_elsewhere;
+    if (n == 0) run->write();
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  MPI_Finalize();
+  return 0;
+}
+#endif
+
+// ---------------------------------------------------------------- plots
+
+const render::RGB kColours[] = {{30, 80, 200},  {200, 40, 40},  {40, 150, 60}, {150, 60, 170},
+                                {230, 130, 20}, {20, 160, 170}, {120, 90, 40}, {90, 90, 90}};
+
+void plot_sweep(const SweepRun& run, const std::string& path) {
+  const auto& cols = run.columns();
+  const auto& pts = run.points();
+  auto num = [](const std::string& s, double& x) {
+    char* end = nullptr;
+    x = std::strtod(s.c_str(), &end);
+    return end == s.c_str() + s.size() && !s.empty();
+  };
+  // x: the first column; one line per combination of the other columns (first 8)
+  std::map<std::string, size_t> line_of;
+  std::vector<std::string> line_names;
+  render::PlotPanel tov, fh;
+  tov.title = "take-off velocity";
+  tov.x_label = fh.x_label = cols[0];
+  tov.y_label = "TOV (m/s)";
+  fh.title = "take-off fly height";
+  fh.y_label = "fly height (nm)";
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const auto& r = run.results()[k];
+    double x = 0.0;
+    if (!num(pts[k][0], x)) return;  // a word-valued first field: no plot
+    std::string key;
+    for (size_t c = 1; c < cols.size(); ++c) key += (c > 1 ? " " : "") + cols[c] + "=" + pts[k][c];
+    if (!line_of.count(key)) {
+      if (line_of.size() >= 8) continue;
+      line_of[key] = line_names.size();
+      line_names.push_back(key);
+      for (auto* p : {&tov, &fh}) {
+        render::Series s;
+        s.label = key;
+        s.colour = kColours[line_names.size() - 1];
+        s.markers = true;
+        p->series.push_back(s);
+      }
+    }
+    const size_t l = line_of[key];
+    const bool ok = r.status == "ok";
+    const double nan = std::nan("");
+    tov.series[l].x.push_back(x);
+    tov.series[l].y.push_back(ok ? r.take_off_velocity_m_s : nan);
+    fh.series[l].x.push_back(x);
+    fh.series[l].y.push_back(ok ? r.take_off_fly_height_m * 1e9 : nan);
+  }
+  // lines drawn in x order (zipped sweeps may list values in any order)
+  for (auto* p : {&tov, &fh})
+    for (auto& s : p->series) {
+      std::vector<size_t> ord(s.x.size());
+      for (size_t k = 0; k < ord.size(); ++k) ord[k] = k;
+      std::sort(ord.begin(), ord.end(), [&](size_t a, size_t b) { return s.x[a] < s.x[b]; });
+      std::vector<double> x, y;
+      for (size_t k : ord) x.push_back(s.x[k]), y.push_back(s.y[k]);
+      s.x = x, s.y = y;
+    }
+  render::PlotOptions po;
+  po.width = 720;
+  po.panel_height = 260;
+  po.caption = "liftoff sweep: " + run.spec().axes[0].name + (cols.size() > 1 ? " (lines: other fields)" : "");
+  render::write_plot_png(path, {tov, fh}, po);
+}
+
+void plot_histograms(const SweepRun& run, const std::string& path) {
+  std::vector<double> tov, fh;
+  for (const auto& r : run.results())
+    if (r.status == "ok") tov.push_back(r.take_off_velocity_m_s), fh.push_back(r.take_off_fly_height_m * 1e9);
+  if (tov.size() < 2) return;
+  auto hist = [](const std::vector<double>& v, const std::string& title, const std::string& xl) {
+    const double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
+    const int bins = std::max(5, std::min(30, static_cast<int>(std::sqrt(static_cast<double>(v.size()))) + 1));
+    const double w = hi > lo ? (hi - lo) / bins : 1.0;
+    render::Series s;
+    s.bars = true;
+    s.label = std::to_string(v.size()) + " samples";
+    for (int b = 0; b < bins; ++b) s.x.push_back(lo + (b + 0.5) * w), s.y.push_back(0.0);
+    for (double x : v) s.y[std::min(bins - 1, static_cast<int>((x - lo) / w))] += 1.0;
+    const SampleStats st = sample_stats(v);
+    render::PlotPanel p;
+    p.title = title;
+    p.x_label = xl;
+    p.y_label = "count";
+    p.series.push_back(s);
+    p.markers.push_back({st.p5, "p5", {150, 150, 150}});
+    p.markers.push_back({st.p50, "median", {200, 40, 40}});
+    p.markers.push_back({st.p95, "p95", {150, 150, 150}});
+    p.y_lo = 0.0;
+    p.y_hi = *std::max_element(s.y.begin(), s.y.end()) * 1.15;
+    return p;
+  };
+  render::PlotOptions po;
+  po.width = 720;
+  po.panel_height = 260;
+  po.caption = "liftoff sweep --monte-carlo: " + std::to_string(run.points().size()) + " samples, seed " +
+               std::to_string(run.spec().seed);
+  render::write_plot_png(path, {hist(tov, "take-off velocity", "TOV (m/s)"),
+                                hist(fh, "take-off fly height", "fly height (nm)")}, po);
+}
+
+void summarise(const SweepRun& run) {
+  int ok = 0, failed = 0, nto = 0;
+  for (const auto& r : run.results()) ok += r.status == "ok", failed += r.status == "failed", nto += r.status == "no-take-off";
+  std::printf("%zu points: %d ok, %d no take-off, %d failed (%d resumed from an earlier run)\n",
+              run.results().size(), ok, nto, failed, run.resumed_count());
+  if (run.spec().monte_carlo_samples > 0 && ok > 1) {
+    const nlohmann::json st = sweep_statistics(run);
+    const auto& t = st["take_off_velocity_m_s"];
+    const auto& h = st["take_off_fly_height_nm"];
+    std::printf("TOV mean %.4f std %.4f m/s (p5 %.4f, p50 %.4f, p95 %.4f)\n", t["mean"].get<double>(),
+                t["std"].get<double>(), t["p5"].get<double>(), t["p50"].get<double>(), t["p95"].get<double>());
+    std::printf("take-off fly height mean %.3f std %.3f nm (p5 %.3f, p50 %.3f, p95 %.3f)\n",
+                h["mean"].get<double>(), h["std"].get<double>(), h["p5"].get<double>(), h["p50"].get<double>(),
+                h["p95"].get<double>());
+    for (auto it = st["sensitivity"].begin(); it != st["sensitivity"].end(); ++it)
+      std::printf("  dTOV/d%s = %.5g m/s per unit (correlation %.3f)\n", it.key().c_str(),
+                  it.value()["tov_slope_m_s_per_unit"].get<double>(), it.value()["tov_correlation"].get<double>());
+  }
+}
+
+}  // namespace
+
+Command add_sweep(CLI::App& app) {
+  auto opt = std::make_shared<SweepOptions>();
+  CLI::App* sub = app.add_subcommand("sweep", "parameter sweeps and Monte Carlo tolerance studies of the TOV");
+  sub->add_option("case", opt->input, "TOML case or CML run.dat")->required();
+  sub->add_option("--set", opt->set,
+                  "NAME=lo:hi:step or NAME=v1,v2,...: a swept field (dotted TOML key, or crown_nm, camber_nm, "
+                  "twist_nm, taper_angle_rad, sigma_nm, friction_coefficient); repeat for a grid");
+  sub->add_flag("--zip", opt->zip, "advance the --set lists together instead of a full grid");
+  sub->add_option("--monte-carlo", opt->monte_carlo, "Monte Carlo study with N samples of the --vary fields");
+  sub->add_option("--vary", opt->vary, "NAME=normal(mean,std) or NAME=uniform(lo,hi); repeatable");
+  sub->add_option("--seed", opt->seed, "Monte Carlo seed (1)");
+  sub->add_option("-o,--output", opt->output_dir, "output folder (default: the case's outputs.directory/sweep)");
+  sub->add_option("--jobs,-j", opt->jobs, "points computed at once in worker processes (1: in this process)");
+  sub->add_flag("--resume", opt->resume, "continue the sweep in DIR (it must exist; the default resumes when it does)");
+  sub->add_flag("--fresh", opt->fresh, "discard the results already in DIR and start over");
+  sub->add_flag("--mpi", opt->mpi, "distribute the points over MPI ranks (implied under mpirun with > 1 rank)");
+  sub->add_flag("--dynamic", opt->dynamic, "each point a hybrid dynamic take-off run instead of quasi-static");
+  sub->add_flag("--no-plots", opt->no_plots, "write no PNG plots");
+  sub->add_option("--criterion", opt->criterion, "take-off when contact force / preload falls to this (0.01)");
+  sub->add_option("--steps", opt->steps, "speed steps of each quasi-static TOV (12)");
+  sub->add_option("--max-speed", opt->max_speed, "largest speed of each TOV search, m/s (default: the case's rpm)");
+  sub->add_option("--nx", opt->nx, "grid nodes along x (uniform grid)");
+  sub->add_option("--ny", opt->ny, "grid nodes along y");
+  Runner run = [opt]() -> int {
+    const SweepOptions& o = *opt;
+    const bool use_mpi = mpi_requested(o);
+#if !LIFTOFF_HAVE_MPI
+    if (use_mpi)
+      throw InputError("(command line)", 0, "--mpi",
+                       "this liftoff was built without MPI: install Open MPI (libopenmpi-dev) and reconfigure "
+                       "with -DLIFTOFF_ENABLE_MPI=ON, or run without mpirun and use --jobs N on one machine");
+#endif
+    if (o.jobs < 1) throw InputError("(command line)", 0, "--jobs", "must be at least 1, got " + std::to_string(o.jobs));
+    if (o.resume && o.fresh) throw InputError("(command line)", 0, "--resume", "--resume and --fresh exclude each other");
+    if (!(o.criterion > 0.0 && o.criterion < 1.0))
+      throw InputError("(command line)", 0, "--criterion", "must lie in (0, 1), got " + std::to_string(o.criterion));
+    if (o.steps < 2) throw InputError("(command line)", 0, "--steps", "must be at least 2");
+    Case base = load_case(o.input);
+    override_grid(base, o.nx, o.ny);
+    SweepSpec spec;
+    for (const auto& s : o.set) spec.axes.push_back(parse_set_spec(s));
+    for (const auto& v : o.vary) spec.vary.push_back(parse_vary_spec(v));
+    spec.zip = o.zip;
+    spec.monte_carlo_samples = o.monte_carlo;
+    spec.seed = o.seed;
+    spec.dynamic = o.dynamic;
+    spec.criterion = o.criterion;
+    spec.steps = o.steps;
+    spec.max_speed_m_s = o.max_speed;
+    if (o.dynamic && !dynamic_sweeps_available())
+      throw InputError("(command line)", 0, "--dynamic", dynamic_sweeps_unavailable_reason());
+    const std::string dir = o.output_dir.empty() ? base.outputs.directory + "/sweep" : o.output_dir;
+    const SweepRun::Resume resume =
+        o.fresh ? SweepRun::Resume::Fresh : o.resume ? SweepRun::Resume::Require : SweepRun::Resume::Auto;
+    std::unique_ptr<SweepRun> run;
+#if LIFTOFF_HAVE_MPI
+    if (use_mpi) {
+      bool is_root = false;
+      const int rc = run_with_mpi(spec, base, dir, resume, is_root);
+      if (!is_root || rc != 0) return rc;
+      // rank 0: reread the finished table for the plots and the summary
+      run = std::make_unique<SweepRun>(spec, base, dir, SweepRun::Resume::Require);
+    }
+#endif
+    if (!run) {
+      run = std::make_unique<SweepRun>(spec, base, dir, resume);
+      const std::vector<int> pending = run->pending();
+      std::printf("%zu points (%d already done in %s), %s TOV\n", run->points().size(), run->resumed_count(),
+                  dir.c_str(), spec.dynamic ? "hybrid dynamic" : "quasi-static");
+      std::fflush(stdout);
+      // a bad --set value or path is an input error now, not a failed point per value
+      if (!pending.empty()) (void)run->case_for(pending.front());
+      if (pending.empty()) {
+        run->write();
+      } else if (o.jobs == 1) {
+        int done = run->resumed_count();
+        const int total = static_cast<int>(run->points().size());
+        SweepRun& rr = *run;
+        for (int i : pending) {
+          SweepPointResult r;
+          try {
+            r = compute_sweep_point(rr.case_for(i), spec);
+          } catch (const std::exception& e) {
+            r.status = "failed";
+            r.message = e.what();
+          }
+          r.index = i;
+          rr.record(r);
+          report(rr, r, ++done, total);
+        }
+      } else {
+        run_with_workers(*run, o, std::min<int>(o.jobs, static_cast<int>(pending.size())));
+      }
+    }
+    if (!o.no_plots) {
+      if (spec.monte_carlo_samples > 0) {
+        plot_histograms(*run, dir + "/monte_carlo.png");
+      } else {
+        plot_sweep(*run, dir + "/sweep.png");
+      }
+    }
+    summarise(*run);
+    std::printf("wrote %s, %s\n", run->csv_path().c_str(), run->json_path().c_str());
+    return 0;
+  };
+  return {sub, run};
+}
+
+Command add_sweep_point(CLI::App& app) {
+  auto opt = std::make_shared<PointOptions>();
+  CLI::App* sub = app.add_subcommand("sweep-point", "one point of a sweep (used by sweep --jobs)");
+  sub->group("");  // hidden
+  sub->add_option("case", opt->case_file, "the point's case (TOML)")->required();
+  sub->add_option("result", opt->result_file, "where to write the result JSON")->required();
+  sub->add_flag("--dynamic", opt->dynamic, "hybrid dynamic take-off");
+  sub->add_option("--criterion", opt->criterion, "");
+  sub->add_option("--steps", opt->steps, "");
+  sub->add_option("--max-speed", opt->max_speed, "");
+  Runner run = [opt]() -> int {
+    SweepSpec spec;
+    spec.dynamic = opt->dynamic;
+    spec.criterion = opt->criterion;
+    spec.steps = opt->steps;
+    spec.max_speed_m_s = opt->max_speed;
+    SweepPointResult r;
+    try {
+      r = compute_sweep_point(read_case_toml(opt->case_file), spec);
+    } catch (const std::exception& e) {
+      r.status = "failed";
+      r.message = e.what();
+    }
+    write_file_atomic(opt->result_file, point_result_json(r).dump() + "\n");
+    return 0;
+  };
+  return {sub, run};
+}
+
+}  // namespace liftoff::app

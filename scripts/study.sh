@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The paper's parameter study (Hu & Bogy 1996, Figs 6-23) on the nutcracker-like slider:
+# six quasi-static TOV sweeps with `liftoff sweep`, their tables in $OUT/<name>/sweep.{csv,json}
+# and plots copied to docs/images/study_<name>.png (docs/study.md shows them).
+#   scripts/study.sh [GRID] [JOBS] [OUT]   (defaults: 129, 2, study-out; LIFTOFF=path/to/liftoff)
+# A killed run resumes: rerunning skips the finished points of each sweep.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+grid="${1:-129}"
+jobs="${2:-2}"
+out="${3:-$root/study-out}"
+lo="${LIFTOFF:-${LIFTOFF_BUILD_DIR:-$root/build}/apps/liftoff}"
+case_file="$root/examples/nutcracker.toml"
+images="$root/docs/images"
+mkdir -p "$out" "$images"
+declare -a sweeps=(
+  "crown crown_nm=0:30:5"
+  "camber camber_nm=5:25:5"
+  "twist twist_nm=-10:10:5"
+  "taper taper_angle_rad=0.005:0.03:0.005"   # taper length stays 200 um (a separate field)
+  "sigma sigma_nm=2:6:1"
+  "friction friction_coefficient=0.1:0.5:0.1"
+)
+for s in "${sweeps[@]}"; do
+  name="${s%% *}"
+  set_spec="${s#* }"
+  echo "[study] $name: --set $set_spec at ${grid}x${grid}, $jobs jobs"
+  "$lo" sweep "$case_file" --set "$set_spec" --nx "$grid" --ny "$grid" --jobs "$jobs" -o "$out/$name"
+  cp "$out/$name/sweep.png" "$images/study_$name.png"
+done
+echo "[study] tables in $out/*/sweep.csv, plots in $images/study_*.png"
