@@ -6,6 +6,7 @@ add_executable(liftoff_cli
   cmd_fly.cpp
   cmd_tov.cpp
   cmd_render.cpp
+  cmd_takeoff.cpp
   cmd_sweep.cpp
 )
 set_target_properties(liftoff_cli PROPERTIES OUTPUT_NAME liftoff)

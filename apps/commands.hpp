@@ -33,6 +33,7 @@ Command add_geometry(CLI::App& app);
 Command add_fly(CLI::App& app);
 Command add_tov(CLI::App& app);
 Command add_render(CLI::App& app);
+Command add_takeoff(CLI::App& app);      // apps/cmd_takeoff.cpp: the take-off run (main job)
 Command add_sweep(CLI::App& app);        // apps/cmd_sweep.cpp: sweep and Monte Carlo studies
 Command add_sweep_point(CLI::App& app);  // apps/cmd_sweep.cpp: hidden, one point (worker process)
 }  // namespace liftoff::app

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   commands.push_back(liftoff::app::add_convert(app));
   commands.push_back(liftoff::app::add_fly(app));
   commands.push_back(liftoff::app::add_tov(app));
+  commands.push_back(liftoff::app::add_takeoff(app));
   commands.push_back(liftoff::app::add_render(app));
   commands.push_back(liftoff::app::add_sweep(app));
   commands.push_back(liftoff::app::add_sweep_point(app));

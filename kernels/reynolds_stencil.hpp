@@ -232,4 +232,15 @@ struct ReynoldsBadCount {
   }
 };
 
+/// out(i, j) = scale * ref(i, j): the bearing numbers at a new disk speed (they are linear in
+/// the speed), without a new set-up.
+struct ReynoldsScaleField {
+  View2D out;
+  ConstView2D ref;
+  double scale;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    out(i, j) = scale * ref(i, j);
+  }
+};
+
 }  // namespace liftoff

@@ -29,3 +29,5 @@ liftoff_add_perf(perf_static SOURCES perf_static.cpp)
 liftoff_add_perf(perf_sweep SOURCES perf_sweep.cpp)
 target_compile_definitions(perf_sweep PRIVATE LIFTOFF_CLI="$<TARGET_FILE:liftoff_cli>")
 add_dependencies(perf_sweep liftoff_cli)
+# Take-off run: time per start-up step (vs CML's dynamic simulator) and the full hybrid take-off (perf/RESULTS.md).
+liftoff_add_perf(perf_takeoff SOURCES perf_takeoff.cpp)

@@ -22,6 +22,8 @@ target_sources(liftoff PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/attitude.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/summary_json.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/takeoff_qs.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/suspension.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/takeoff.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sweep.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sweep_fields.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/snapshot.cpp

@@ -117,7 +117,10 @@ struct AttitudeSolver::Impl {
   FlowFactor ff;  // built once (its table is the costly part of a Reynolds set-up)
   bool have_ff = false;
 
+  double setup_rpm = 0.0;  // rpm of the bearing numbers of the last Reynolds set-up
+
   void setup_reynolds() {
+    setup_rpm = op.rpm;
     if (!have_ff) {
       ff = make_flow_factor(c.air, c.reference_height_m);
       have_ff = true;
@@ -132,7 +135,6 @@ struct AttitudeSolver::Impl {
 
   AttitudeLoads evaluate(const Attitude& a) {
     compute_spacing(clr, a, h_cv, h_xf, h_yf);
-    AttitudeLoads out;
     if (op.rpm > 0.0) {
       const SolveStats st = rey.solve_steady(h_cv, h_xf, h_yf, P);
       ++solves;
@@ -141,6 +143,12 @@ struct AttitudeSolver::Impl {
     } else {
       Kokkos::deep_copy(P, 1.0);  // no disk motion: ambient pressure, no air-bearing force
     }
+    return loads_at(a);
+  }
+
+  /// Loads of the current P and h_cv at attitude a.
+  AttitudeLoads loads_at(const Attitude& a) {
+    AttitudeLoads out;
     out.air = reducer.reduce(P, xg, yg);
     out.contact = contact->evaluate(h_cv, clr, xg, yg, c.slider.thickness_m, op.skew_rad,
                                     friction_coefficient(), pc);
@@ -283,6 +291,32 @@ void AttitudeSolver::set_linear_solver(LinearSolverFn fn) {
 
 AttitudeLoads AttitudeSolver::evaluate(const Attitude& a) { return impl_->evaluate(a); }
 
+void AttitudeSolver::set_disk_rpm(double rpm) {
+  Impl& m = *impl_;
+  LIFTOFF_REQUIRE(std::isfinite(rpm) && rpm >= 0.0, "AttitudeSolver::set_disk_rpm: rpm must be >= 0");
+  if (!(m.setup_rpm > 0.0)) {  // bearing numbers at a reference speed, once
+    m.op.rpm = 1.0;
+    m.setup_reynolds();
+  }
+  m.rey.set_speed_scale(rpm / m.setup_rpm);
+  m.op.rpm = rpm;
+}
+
+AttitudeLoads AttitudeSolver::evaluate_transient(const Attitude& a, const TransientHistory& hist) {
+  Impl& m = *impl_;
+  if (!(m.setup_rpm > 0.0)) set_disk_rpm(m.op.rpm);
+  compute_spacing(m.clr, a, m.h_cv, m.h_xf, m.h_yf);
+  const SolveStats st = m.rey.solve_transient(m.h_cv, m.h_xf, m.h_yf, hist, m.P);
+  ++m.solves;
+  m.reynolds_iterations += st.iterations;
+  m.reynolds_seconds += st.seconds;
+  return m.loads_at(a);
+}
+
+void AttitudeSolver::set_pressure(ConstView2D P) { Kokkos::deep_copy(impl_->P, P); }
+long AttitudeSolver::reynolds_solve_count() const { return impl_->solves; }
+long AttitudeSolver::reynolds_iteration_count() const { return impl_->reynolds_iterations; }
+
 void AttitudeSolver::min_spacing(const Attitude& a, double& s_m, double& x_m, double& y_m) const {
   const Impl& m = *impl_;
   s_m = std::numeric_limits<double>::infinity();
@@ -357,8 +391,13 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
   auto jacobian = [&](const std::array<double, 3>& uc, const AttitudeLoads& lc, Eigen::Matrix3d& Jr,
                       Eigen::Matrix3d& Jphys) {
     const std::array<double, 3> tc = Impl::totals(lc);
+    // In hard contact the spacing change of an angle step over the slider's length must stay
+    // as small as that of the height step: 0.2 urad moves the leading edge by 0.4 nm, a 40 %
+    // change of a 3 nm-sigma contact force, and the Newton direction is then no descent.
+    const bool hard_contact = lc.contact.force_N > 0.01 * m.preload;
     for (int k = 0; k < 3; ++k) {
       double step = fd[k];
+      if (hard_contact && k > 0) step = std::min(step, fd[0] * kNm / std::max(m.L, m.W) / kUrad);
       for (int attempt = 0; attempt < 2; ++attempt) {
         std::array<double, 3> up = uc;
         up[k] += step;

@@ -114,6 +114,21 @@ class AttitudeSolver {
 
   /// Reynolds solve (warm start from the current pressure) and loads at attitude a.
   AttitudeLoads evaluate(const Attitude& a);
+
+  // --- the take-off run (solver/takeoff.hpp) ---
+  /// New disk speed without a new set-up (no allocation after the first call): the bearing
+  /// numbers are rescaled (solver/reynolds.hpp set_speed_scale). Radius and skew stay.
+  void set_disk_rpm(double rpm);
+  /// One implicit time step of the Reynolds equation (squeeze term from hist) at attitude a,
+  /// warm-started from the current pressure, and the loads. Unlike evaluate(), the pressure is
+  /// solved at zero disk speed too (pure squeeze film); Coulomb friction acts when rpm > 0.
+  /// Throws liftoff::Error when the Reynolds solve fails.
+  AttitudeLoads evaluate_transient(const Attitude& a, const TransientHistory& hist);
+  /// Sets the current pressure (the warm start of the next solve); P is (nx, ny), p / p_a.
+  void set_pressure(ConstView2D P);
+  /// Reynolds solves and their nonlinear iterations so far (all evaluations).
+  long reynolds_solve_count() const;
+  long reynolds_iteration_count() const;
   /// Newton search from `initial`. Never throws for a slider that cannot fly or a search that
   /// does not converge: the result then has converged = false and a message saying why.
   EquilibriumResult solve(const Attitude& initial);

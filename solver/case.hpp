@@ -196,6 +196,39 @@ struct CmlRunControl {
   int iwscale = 0;
 };
 
+/// The take-off run (liftoff takeoff, solver/takeoff.hpp; docs/takeoff.md).
+struct Dynamics {
+  enum class Mode {
+    Hybrid,  ///< dynamic start-up, then the quasi-static continuation to take-off (default)
+    Dynamic  ///< time integration all the way to take-off (validation)
+  };
+  Mode mode = Mode::Hybrid;
+  double newmark_beta = 0.25;   ///< Newmark-beta (1/4, 1/2: average acceleration)
+  double newmark_gamma = 0.5;
+  double start_time_s = 1e-5;   ///< the disk starts turning here (the paper: 0.01 ms)
+  /// Hybrid: the dynamic phase lasts at least this long, then until the start-up transient has
+  /// decayed (|pitch rate| below decay_pitch_rate over decay_window), at most 4x this long.
+  double startup_duration_s = 2e-3;
+  double decay_pitch_rate_rad_per_s = 0.05;
+  double decay_window_s = 2e-4;
+  /// Dynamic mode: the run stops at take-off plus this, or at end_time_s (0: no limit).
+  double after_takeoff_s = 1e-4;
+  double end_time_s = 0.0;
+  double dt_s = 1e-7;           ///< fixed step, or the first step with adaptive
+  bool adaptive = true;
+  double dt_min_s = 1e-10, dt_max_s = 2e-6;
+  /// Adaptive: local error bound on the displacement (angles times the slider length), m.
+  double error_tolerance_m = 5e-12;
+  /// Coupling iteration per step: converged when the displacement change (fly height in nm,
+  /// angles in urad) is at most this relative to max(|value|, 1 nm or 1 urad).
+  double coupling_tolerance = 1e-4;
+  int max_coupling_iterations = 25;
+  /// Hybrid: speed step of the quasi-static continuation (m/s).
+  double qs_speed_step_m_s = 0.05;
+  double snapshot_interval_s = 1e-4;  ///< field snapshots (0: none)
+  int checkpoint_every = 500;         ///< steps between checkpoints (0: none)
+};
+
 struct Case {
   std::string name;
   std::string source_file;  ///< where it was read from (for messages)
@@ -210,6 +243,7 @@ struct Case {
   /// at least 5 nm).
   double reference_height_m = 10e-9;
   Outputs outputs;
+  Dynamics dynamics;
   CmlRunControl cml;  ///< only meaningful when cml.present
 };
 

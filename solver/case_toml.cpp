@@ -594,6 +594,34 @@ void read_numerics(Section& s, Numerics& n) {
   s.finish();
 }
 
+void read_dynamics(Section& s, Dynamics& d) {
+  d.mode = s.choice<Dynamics::Mode>("mode", {{"hybrid", Dynamics::Mode::Hybrid},
+                                              {"dynamic", Dynamics::Mode::Dynamic}},
+                                    d.mode);
+  d.newmark_beta = s.number_or("newmark_beta", kSI, d.newmark_beta);
+  d.newmark_gamma = s.number_or("newmark_gamma", kSI, d.newmark_gamma);
+  d.start_time_s = s.number_or("start_time_s", kSI, d.start_time_s);
+  d.startup_duration_s = s.number_or("startup_duration_s", kSI, d.startup_duration_s);
+  d.decay_pitch_rate_rad_per_s =
+      s.number_or("decay_pitch_rate_rad_per_s", kSI, d.decay_pitch_rate_rad_per_s);
+  d.decay_window_s = s.number_or("decay_window_s", kSI, d.decay_window_s);
+  d.after_takeoff_s = s.number_or("after_takeoff_s", kSI, d.after_takeoff_s);
+  d.end_time_s = s.number_or("end_time_s", kSI, d.end_time_s);
+  d.dt_s = s.number_or("dt_s", kSI, d.dt_s);
+  d.adaptive = s.boolean("adaptive").value_or(d.adaptive);
+  d.dt_min_s = s.number_or("dt_min_s", kSI, d.dt_min_s);
+  d.dt_max_s = s.number_or("dt_max_s", kSI, d.dt_max_s);
+  d.error_tolerance_m = s.number_or("error_tolerance_nm", kNM, d.error_tolerance_m);
+  d.coupling_tolerance = s.number_or("coupling_tolerance", kSI, d.coupling_tolerance);
+  d.max_coupling_iterations = static_cast<int>(
+      s.integer("max_coupling_iterations", 1, 1000).value_or(d.max_coupling_iterations));
+  d.qs_speed_step_m_s = s.number_or("qs_speed_step_m_s", kSI, d.qs_speed_step_m_s);
+  d.snapshot_interval_s = s.number_or("snapshot_interval_s", kSI, d.snapshot_interval_s);
+  d.checkpoint_every =
+      static_cast<int>(s.integer("checkpoint_every", 0, 1 << 30).value_or(d.checkpoint_every));
+  s.finish();
+}
+
 void read_cml_section(Section& s, CmlRunControl& m) {
   m.present = true;
   m.isolv = static_cast<int>(s.integer("isolv", 0, 3).value_or(m.isolv));
@@ -677,6 +705,8 @@ Case parse_case_toml(const std::string& text, const std::string& file_label) {
   c.outputs.write_vtk = out.boolean("vtk").value_or(true);
   c.outputs.write_png = out.boolean("png").value_or(true);
   out.finish();
+  Section dyn = top.table("dynamics");
+  if (dyn.present()) read_dynamics(dyn, c.dynamics);
   Section cml = top.table("cml");
   if (cml.present()) read_cml_section(cml, c.cml);
   top.finish();
@@ -975,6 +1005,28 @@ std::string write_case_toml(const Case& c) {
   w.str("directory", c.outputs.directory);
   w.boolean("vtk", c.outputs.write_vtk);
   w.boolean("png", c.outputs.write_png);
+
+  const Dynamics& dy = c.dynamics;
+  w.header("dynamics");
+  w.str("mode", dy.mode == Dynamics::Mode::Hybrid ? "hybrid" : "dynamic");
+  w.num("newmark_beta", dy.newmark_beta, kSI);
+  w.num("newmark_gamma", dy.newmark_gamma, kSI);
+  w.num("start_time_s", dy.start_time_s, kSI);
+  w.num("startup_duration_s", dy.startup_duration_s, kSI);
+  w.num("decay_pitch_rate_rad_per_s", dy.decay_pitch_rate_rad_per_s, kSI);
+  w.num("decay_window_s", dy.decay_window_s, kSI);
+  w.num("after_takeoff_s", dy.after_takeoff_s, kSI);
+  w.num("end_time_s", dy.end_time_s, kSI);
+  w.num("dt_s", dy.dt_s, kSI);
+  w.boolean("adaptive", dy.adaptive);
+  w.num("dt_min_s", dy.dt_min_s, kSI);
+  w.num("dt_max_s", dy.dt_max_s, kSI);
+  w.num("error_tolerance_nm", dy.error_tolerance_m, kNM);
+  w.num("coupling_tolerance", dy.coupling_tolerance, kSI);
+  w.integer("max_coupling_iterations", dy.max_coupling_iterations);
+  w.num("qs_speed_step_m_s", dy.qs_speed_step_m_s, kSI);
+  w.num("snapshot_interval_s", dy.snapshot_interval_s, kSI);
+  w.integer("checkpoint_every", dy.checkpoint_every);
 
   if (c.cml.present) {
     const CmlRunControl& m = c.cml;

@@ -268,6 +268,29 @@ void validate_case(const Case& c, const FieldOrigins& o) {
       ck.fail(idx("disk.spinup.time_s", k), "times must increase");
     ck.non_negative(idx("disk.spinup.rpm", k), su.table_rpm[k], "rpm");
   }
+  // dynamics (the take-off run)
+  const Dynamics& dy = c.dynamics;
+  ck.range("dynamics.newmark_beta", dy.newmark_beta, 0.0, 0.5, "", "(Newmark beta)");
+  ck.range("dynamics.newmark_gamma", dy.newmark_gamma, 0.5, 1.0, "", "(gamma >= 1/2: no growth)");
+  if (dy.newmark_beta < 0.5 * dy.newmark_gamma - 1e-15)
+    ck.fail("dynamics.newmark_beta",
+            "must be at least gamma / 2 for an unconditionally stable scheme (the contact and "
+            "air-bearing stiffness are far too high for a conditionally stable one)");
+  ck.non_negative("dynamics.start_time_s", dy.start_time_s, "s");
+  ck.positive("dynamics.startup_duration_s", dy.startup_duration_s, "s");
+  ck.non_negative("dynamics.decay_pitch_rate_rad_per_s", dy.decay_pitch_rate_rad_per_s, "rad/s");
+  ck.positive("dynamics.decay_window_s", dy.decay_window_s, "s");
+  ck.non_negative("dynamics.after_takeoff_s", dy.after_takeoff_s, "s");
+  ck.non_negative("dynamics.end_time_s", dy.end_time_s, "s");
+  ck.range("dynamics.dt_s", dy.dt_s, 1e-13, 1e-2, "s");
+  ck.range("dynamics.dt_min_s", dy.dt_min_s, 1e-14, 1e-2, "s");
+  ck.range("dynamics.dt_max_s", dy.dt_max_s, 1e-13, 1e-2, "s");
+  if (!(dy.dt_min_s <= dy.dt_s) || !(dy.dt_s <= dy.dt_max_s))
+    ck.fail("dynamics.dt_s", "needs dt_min_s <= dt_s <= dt_max_s");
+  ck.positive("dynamics.error_tolerance_nm", dy.error_tolerance_m, "m");
+  ck.range("dynamics.coupling_tolerance", dy.coupling_tolerance, 1e-12, 0.1, "");
+  ck.positive("dynamics.qs_speed_step_m_s", dy.qs_speed_step_m_s, "m/s");
+  ck.non_negative("dynamics.snapshot_interval_s", dy.snapshot_interval_s, "s");
   // air
   const Air& a = c.air;
   ck.range("air.temperature_C", a.temperature_C, -100.0, 500.0, "C");

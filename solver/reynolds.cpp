@@ -55,6 +55,12 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
                       static_cast<int>(bn_.lambda_yface.extent(0)) == nx_ &&
                       static_cast<int>(bn_.lambda_yface.extent(1)) == ny_ + 1,
                   "ReynoldsSolver: bearing numbers do not match the grid");
+  lam_x_ref_ = View2D("liftoff::Reynolds::lambda_x_ref", nx_ + 1, ny_);
+  lam_y_ref_ = View2D("liftoff::Reynolds::lambda_y_ref", nx_, ny_ + 1);
+  Kokkos::deep_copy(lam_x_ref_, bn_.lambda_xface);
+  Kokkos::deep_copy(lam_y_ref_, bn_.lambda_yface);
+  lambda_centre_ref_ = bn_.lambda_centre;
+  speed_scale_ = 1.0;
   const double invL = 1.0 / grid.length_m;
   const Grid1D& gx = grid.x;
   const Grid1D& gy = grid.y;
@@ -111,6 +117,18 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
   } else {
     mg_.setup(nx_, ny_, opt_.multigrid);
   }
+}
+
+void ReynoldsSolver::set_speed_scale(double scale) {
+  LIFTOFF_REQUIRE(std::isfinite(scale) && scale >= 0.0,
+                  "ReynoldsSolver::set_speed_scale: the scale must be finite and >= 0");
+  if (scale == speed_scale_) return;
+  speed_scale_ = scale;
+  bn_.lambda_centre = scale * lambda_centre_ref_;
+  Kokkos::parallel_for("liftoff::Reynolds::scale_lambda_x", policy(nx_ + 1, ny_),
+                       ReynoldsScaleField{bn_.lambda_xface, lam_x_ref_, scale});
+  Kokkos::parallel_for("liftoff::Reynolds::scale_lambda_y", policy(nx_, ny_ + 1),
+                       ReynoldsScaleField{bn_.lambda_yface, lam_y_ref_, scale});
 }
 
 LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {

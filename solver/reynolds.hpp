@@ -110,6 +110,12 @@ class ReynoldsSolver {
   SolveStats solve_transient(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
                              const TransientHistory& hist, View2D P);
 
+  /// Multiplies the bearing numbers given at setup by `scale` (they are linear in the disk
+  /// speed: scale = rpm / rpm at setup). No allocation: the take-off run changes the disk speed
+  /// every time step. The squeeze factor sigma_t does not depend on the speed.
+  void set_speed_scale(double scale);
+  double speed_scale() const { return speed_scale_; }
+
   /// Nondimensional residual R(P) at P (2-norm over all nodes, as residual_history), steady.
   double residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, ConstView2D P);
 
@@ -135,6 +141,8 @@ class ReynoldsSolver {
   FlowFactor ff_;
   BearingNumbers bn_;
   double hm_ = 1.0;
+  double speed_scale_ = 1.0, lambda_centre_ref_ = 0.0;
+  View2D lam_x_ref_, lam_y_ref_;  ///< bearing numbers as given at setup
   int nx_ = 0, ny_ = 0;
   double residual_l2() const;  ///< 2-norm of R_ (deterministic)
   LinearSolveReport linear_solve(SolveStats& st);  ///< A_ dP_ = b with the configured solver

@@ -306,7 +306,6 @@ SnapshotIndex read_snapshot_index(const std::string& run_dir) {
 
 SnapshotWriter::SnapshotWriter(std::string run_dir, SnapshotIndex index, SnapshotPrecision precision)
     : run_dir_(std::move(run_dir)), index_(std::move(index)), precision_(precision) {
-  LIFTOFF_REQUIRE(index_.frames.empty(), "SnapshotWriter starts with an empty frame list");
   std::error_code ec;
   fs::create_directories(fs::path(run_dir_) / "frames", ec);
   if (ec) throw Error("cannot create run directory '" + run_dir_ + "': " + ec.message());

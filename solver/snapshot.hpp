@@ -72,7 +72,8 @@ SnapshotIndex read_snapshot_index(const std::string& run_dir);
 /// interrupted run still leaves a readable directory. Frame k goes to frames/frame_NNNNNN.lfs.
 class SnapshotWriter {
  public:
-  /// Creates run_dir (and run_dir/frames). index.frames must be empty.
+  /// Creates run_dir (and run_dir/frames). index.frames are the frames already there (empty for
+  /// a new run; a resumed run passes the frames it keeps, and new frames follow them).
   SnapshotWriter(std::string run_dir, SnapshotIndex index,
                  SnapshotPrecision precision = SnapshotPrecision::Float32);
   /// Writes the frame file, fills frame.file and rewrites the index.

@@ -57,6 +57,7 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
     p.rpm = o.rpm;
     p.eq = solver.solve(start);
     solves += p.eq.reynolds_solves;
+    if (opt.on_solve) opt.on_solve(solver, p);
     out.sweep.push_back(p);
     return p;
   };
@@ -68,11 +69,16 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
     return out;
   };
 
-  // At rest: contact alone. Start flat, the lowest point a few sigma from the disk.
+  // At rest: contact alone. Start flat, the lowest point a few sigma from the disk. Or the
+  // given continuation state.
+  double v0 = 0.0;
   Attitude start;
   start.pitch_rad = 0.0;
   start.roll_rad = 0.0;
-  {
+  if (opt.start_speed_m_s > 0.0) {
+    v0 = opt.start_speed_m_s;
+    start = opt.start_attitude;
+  } else {
     double least = 0.0, x = 0.0, y = 0.0;
     Attitude zero;
     zero.fly_height_m = 0.0;
@@ -81,20 +87,26 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
     solver.min_spacing(zero, least, x, y);
     start.fly_height_m = 3.0 * c.contact.sigma_m - least;
   }
-  TakeoffPoint prev = solve_at(0.0, start);
+  TakeoffPoint prev = solve_at(v0, start);
   if (!prev.eq.converged) {
-    out.message = "no contact equilibrium at rest: " + prev.eq.message;
+    out.message = (v0 > 0.0 ? "no steady attitude at the start speed: " : "no contact equilibrium at rest: ") +
+                  prev.eq.message;
     return finish();
   }
   // g(v) = ln(F_c / f0) - ln(criterion): > 0 in contact, < 0 flying.
   auto g = [&](const TakeoffPoint& p) {
     return std::log(std::max(p.eq.loads.contact.force_N / f0, 1e-300)) - std::log(opt.criterion);
   };
-  const double dv = vmax / opt.steps;
+  if (g(prev) <= 0.0) {
+    out.message = "already flying at the start speed";
+    return finish();
+  }
+  const double dv = opt.speed_step_m_s > 0.0 ? opt.speed_step_m_s : vmax / opt.steps;
+  const int kmax = std::max(1, static_cast<int>(std::ceil((4.0 * vmax - v0) / dv)));
   TakeoffPoint hi;
   bool bracketed = false;
-  for (int k = 1; k <= 4 * opt.steps; ++k) {
-    const double v = k * dv;
+  for (int k = 1; k <= kmax; ++k) {
+    const double v = v0 + k * dv;
     TakeoffPoint p = solve_at(v, prev.eq.attitude);
     if (!p.eq.converged) {
       char b[160];
@@ -112,7 +124,7 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
   if (!bracketed) {
     char b[200];
     std::snprintf(b, sizeof b, "no take-off up to %.4g m/s: the contact force is still %.3g of the preload",
-                  4 * opt.steps * dv, prev.eq.loads.contact.force_N / f0);
+                  v0 + kmax * dv, prev.eq.loads.contact.force_N / f0);
     out.message = b;
     return finish();
   }

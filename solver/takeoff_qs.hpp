@@ -6,6 +6,7 @@
 // step by a safeguarded secant (Illinois) on ln(F_c / preload) to `speed_tolerance` (relative).
 // The take-off fly height is the spacing at the first point of interest (the read/write element)
 // at that speed; without points of interest, the minimum spacing.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "solver/case.hpp"
 
 namespace liftoff {
+
+struct TakeoffPoint;
 
 struct TakeoffOptions {
   double criterion = 0.01;         ///< contact force / preload at take-off
@@ -22,6 +25,15 @@ struct TakeoffOptions {
   /// If the slider has not taken off there, the sweep goes on up to 4x that speed.
   double max_speed_m_s = 0.0;
   AttitudeOptions attitude;        ///< for every steady solve (stiffness off by default here)
+  /// Speed step (m/s); > 0 replaces max_speed / steps (the hybrid take-off run uses a fine step
+  /// to resolve the minimum fly height before take-off).
+  double speed_step_m_s = 0.0;
+  /// Continuation from a given state (the end of a dynamic start-up) instead of from rest:
+  /// when start_speed_m_s > 0 the sweep starts there from start_attitude.
+  double start_speed_m_s = 0.0;
+  Attitude start_attitude;
+  /// Called after every steady solve with the solver (its fields are the solution's) and the point.
+  std::function<void(const AttitudeSolver&, const TakeoffPoint&)> on_solve;
 };
 
 struct TakeoffPoint {

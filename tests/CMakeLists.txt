@@ -151,6 +151,10 @@ liftoff_add_cli_test(cli_convert_malformed_message
 # Static attitude (solver/attitude.cpp, apps/cmd_fly.cpp): taper-flat slider on coarse grids.
 liftoff_add_test(test_attitude SOURCES solver/test_attitude.cpp)
 liftoff_add_test(test_tov SOURCES solver/test_tov.cpp)
+# Take-off run: Newmark on analytic oscillators, suspension models, spin-up profiles; then the
+# coupled run (settling, resume, the paper's sequence, hybrid vs dynamic) on coarse grids.
+liftoff_add_test(test_newmark SOURCES solver/test_newmark.cpp)
+liftoff_add_test(test_takeoff SOURCES solver/test_takeoff.cpp TIMEOUT 900)
 # Sweeps (solver/sweep.hpp): spec parsing, points, --set on case fields, resume, Monte Carlo.
 liftoff_add_test(test_sweep SOURCES solver/test_sweep.cpp)
 # The paper's six sweeps, coarse (2 points each at 49 x 49): TOV trend signs (docs/study.md).
