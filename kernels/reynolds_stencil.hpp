@@ -243,4 +243,16 @@ struct ReynoldsScaleField {
   }
 };
 
+/// Warm start of a time step: P = P_n + w (P_n - P_{n-1}) (linear extrapolation in time,
+/// w = dt / dt_prev), kept at or above half of P_n so that it stays positive.
+struct ReynoldsExtrapolate {
+  View2D out;
+  ConstView2D Pn, Pnm1;
+  double w;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    const double p = Pn(i, j) + w * (Pn(i, j) - Pnm1(i, j));
+    out(i, j) = kmath::fmax(p, 0.5 * Pn(i, j));
+  }
+};
+
 }  // namespace liftoff

@@ -216,7 +216,7 @@ struct Dynamics {
   double end_time_s = 0.0;
   double dt_s = 1e-7;           ///< fixed step, or the first step with adaptive
   bool adaptive = true;
-  double dt_min_s = 1e-10, dt_max_s = 2e-6;
+  double dt_min_s = 1e-10, dt_max_s = 2e-5;
   /// Adaptive: local error bound on the displacement (angles times the slider length), m.
   double error_tolerance_m = 5e-12;
   /// Coupling iteration per step: converged when the displacement change (fly height in nm,

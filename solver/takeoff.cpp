@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 
+#include "kernels/reynolds_stencil.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
 #include "solver/newmark.hpp"
@@ -234,6 +235,7 @@ class TakeoffRun {
   double t_ = 0.0, dt_ = 0.0, dt_prev_ = 0.0;
   bool have_prev_level_ = false;  // P_nm1_ / h_nm1_ valid (BDF2)
   View2D P_n_, P_nm1_, h_n_, h_nm1_;
+  View2D P_guess_, h_xf_, h_yf_;  // work: the extrapolated warm start, face spacings
   Eigen::Matrix3d Kb_ = Eigen::Matrix3d::Zero();  // bearing step stiffness -dQ/dq
   double kb_dt_ = 0.0;
   bool have_kb_ = false;
@@ -289,6 +291,9 @@ void TakeoffRun::setup() {
   P_nm1_ = View2D("liftoff::takeoff::P_nm1", nx_, ny_);
   h_n_ = View2D("liftoff::takeoff::h_n", nx_, ny_);
   h_nm1_ = View2D("liftoff::takeoff::h_nm1", nx_, ny_);
+  P_guess_ = View2D("liftoff::takeoff::P_guess", nx_, ny_);
+  h_xf_ = View2D("liftoff::takeoff::h_xface", nx_ + 1, ny_);
+  h_yf_ = View2D("liftoff::takeoff::h_yface", nx_, ny_ + 1);
   const std::string text = write_case_toml(c_);
   case_hash_ = fnv1a(text.data(), text.size());
   if (!opt_.output_dir.empty()) dir_ = opt_.output_dir;
@@ -407,6 +412,9 @@ bool TakeoffRun::converged(const Eigen::VectorXd& d_eta, const Eigen::VectorXd& 
   const Attitude da = q_to_attitude(dq, L_, W_, st_.inertia.cg_x_m, st_.inertia.cg_y_m);
   const Attitude a = attitude_of(eta);
   const double tol = dyn_.coupling_tolerance;
+  // With adaptive steps the iteration error must also sit well below the local error bound:
+  // the error estimate differences accelerations, which amplify the iteration's remainder.
+  if (dyn_.adaptive && spacing_error(d_eta) > 0.1 * dyn_.error_tolerance_m) return false;
   return std::fabs(da.fly_height_m) <= tol * std::max(std::fabs(a.fly_height_m), kNm) &&
          std::fabs(da.pitch_rad) <= tol * std::max(std::fabs(a.pitch_rad), kUrad) &&
          std::fabs(da.roll_rad) <= tol * std::max(std::fabs(a.roll_rad), kUrad);
@@ -423,7 +431,14 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
   const double t1 = t_ + dt;
   const double rpm1 = rpm_at(t1);
   solver_.set_disk_rpm(rpm1);
-  solver_.set_pressure(P_n_);
+  // warm start: the pressure extrapolated linearly from levels n-1 and n
+  if (have_prev_level_) {
+    Kokkos::parallel_for("liftoff::takeoff::extrapolate_pressure", MDPolicy2D({0, 0}, {nx_, ny_}),
+                         ReynoldsExtrapolate{P_guess_, P_n_, P_nm1_, dt / dt_prev_});
+    solver_.set_pressure(P_guess_);
+  } else {
+    solver_.set_pressure(P_n_);
+  }
   const TransientHistory hist = history_for(dt);
   Eigen::VectorXd eta = newmark_predict(nm_, s_, dt);
   AttitudeLoads loads;
@@ -432,36 +447,31 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
   try {
     Eigen::VectorXd R = residual(eta, dt, hist, loads, Q);
     ++iters;
-    const bool stale = !have_kb_ || dt > 1.5 * kb_dt_ || dt < kb_dt_ / 1.5 || last_iters_ > 6 ||
+    const bool stale = !have_kb_ || dt > 2.0 * kb_dt_ || dt < kb_dt_ / 2.0 || last_iters_ > 4 ||
                        steps_since_kb_ >= 200;
     if (stale) refresh_jacobian(eta, dt, hist, Q);
     J_ = step_jacobian(dt);
     bool refreshed = stale;
-    double rnorm = std::numeric_limits<double>::infinity();
+    double rnorm = R.norm();
     for (int k = 0; k < dyn_.max_coupling_iterations; ++k) {
       const Eigen::VectorXd d = -J_.partialPivLu().solve(R);
       if (!d.allFinite()) {
         why = "the coupling step is not finite";
-        return false;
+        break;
       }
       const Eigen::VectorXd eta1 = eta + d;
-      const Eigen::VectorXd R1 = residual(eta1, dt, hist, loads, Q);
-      ++iters;
-      // Broyden's update of the step Jacobian (scaled so that metres and radians weigh alike)
-      const double dd = d.squaredNorm();
-      if (dd > 0.0) J_ += ((R1 - R) - J_ * d) * d.transpose() / dd;
-      const double r1 = R1.norm();
-      eta = eta1;
-      R = R1;
-      if (converged(d, eta)) {
+      // The paper's criterion: the displacement the loads at eta give (eta1) differs from eta
+      // by less than the tolerance: accept eta1 (its loads are those at eta, O(tol) apart).
+      if (converged(d, eta1)) {
         last_iters_ = iters;
-        // accept: level n+1
         Eigen::VectorXd v1, a1;
-        newmark_rates(nm_, s_, dt, eta, v1, a1);
+        newmark_rates(nm_, s_, dt, eta1, v1, a1);
         if (dyn_.adaptive) {
           const double err = spacing_error(newmark_error(nm_, dt, s_.a, a1));
           if (err > dyn_.error_tolerance_m) {
-            why = "local error " + std::to_string(err / kNm) + " nm above the tolerance";
+            char b[160];
+            std::snprintf(b, sizeof b, "local error %.3g nm above the tolerance", err / kNm);
+            why = b;
             dt_ = dt * std::max(0.2, 0.9 * std::cbrt(dyn_.error_tolerance_m / err));
             return false;
           }
@@ -472,34 +482,44 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
         Kokkos::deep_copy(P_nm1_, P_n_);
         Kokkos::deep_copy(h_nm1_, h_n_);
         Kokkos::deep_copy(P_n_, solver_.pressure());
-        Kokkos::deep_copy(h_n_, solver_.spacing_cv());
+        last_att_ = attitude_of(eta1);
+        compute_spacing(solver_.clearance(), last_att_, h_n_, h_xf_, h_yf_);  // at eta1
         have_prev_level_ = true;
         dt_prev_ = dt;
-        s_.x = eta;
+        s_.x = eta1;
         s_.v = v1;
         s_.a = a1;
         t_ = t1;
         ++steps_;
         ++steps_since_kb_;
         iter_sum_ += iters;
-        last_att_ = attitude_of(eta);
         last_loads_ = loads;
         accept(make_row(last_att_, loads, t1, rpm1, dt, iters, 0));
         return true;
       }
-      if (!(r1 < 1e3 * rnorm) && k > 2) {
+      const Eigen::VectorXd R1 = residual(eta1, dt, hist, loads, Q);
+      ++iters;
+      // Broyden's update of the step Jacobian
+      const double dd = d.squaredNorm();
+      if (dd > 0.0) J_ += ((R1 - R) - J_ * d) * d.transpose() / dd;
+      const double r1 = R1.norm();
+      eta = eta1;
+      R = R1;
+      if (!(r1 < 2.0 * rnorm) && k >= 2) {
         if (!refreshed) {  // Broyden went astray: one fresh finite-difference Jacobian
           refresh_jacobian(eta, dt, hist, Q);
           J_ = step_jacobian(dt);
           refreshed = true;
         } else {
+          why = "the coupling iteration diverges";
           break;
         }
       }
       rnorm = std::min(rnorm, r1);
     }
-    why = "the coupling iteration did not converge in " + std::to_string(dyn_.max_coupling_iterations) +
-          " iterations";
+    if (why.empty())
+      why = "the coupling iteration did not converge in " + std::to_string(dyn_.max_coupling_iterations) +
+            " iterations";
   } catch (const InputError&) {
     throw;
   } catch (const Error& e) {
@@ -846,6 +866,13 @@ TakeoffRunResult TakeoffRun::run() {
   t0_ = std::chrono::steady_clock::now();
   setup();
   res_.mode = dyn_.mode == Dynamics::Mode::Hybrid ? "hybrid" : "dynamic";
+  if (opt_.resume) {
+    if (dir_.empty()) throw InputError("", 0, "--resume", "--resume needs a run directory");
+    if (!fs::exists(dir_ / "checkpoint.bin"))
+      throw InputError((dir_ / "checkpoint.bin").string(), 0, "checkpoint",
+                       "--resume: no checkpoint in the run directory (was the run started with "
+                       "checkpoints on: dynamics.checkpoint_every > 0?)");
+  }
   if (!dir_.empty()) {
     std::error_code ec;
     fs::create_directories(dir_, ec);
@@ -863,7 +890,6 @@ TakeoffRunResult TakeoffRun::run() {
     }
   }
   if (opt_.resume) {
-    if (dir_.empty()) throw InputError("", 0, "--resume", "--resume needs a run directory");
     read_checkpoint();
   } else {
     rest_equilibrium();
@@ -892,6 +918,8 @@ TakeoffRunResult TakeoffRun::run() {
     // land exactly on the disk's start (the friction and the bearing switch on there)
     if (t_ < dyn_.start_time_s && t_ + dt > dyn_.start_time_s) dt = dyn_.start_time_s - t_;
     if (dyn_.mode == Dynamics::Mode::Hybrid && t_ + dt > t_cap && t_ < t_cap) dt = t_cap - t_;
+    if (dyn_.mode == Dynamics::Mode::Dynamic && dyn_.end_time_s > 0.0 && t_ + dt > dyn_.end_time_s)
+      dt = dyn_.end_time_s - t_;
     std::string why;
     if (try_step(dt, why)) continue;
     ++rejected_;

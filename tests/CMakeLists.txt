@@ -186,6 +186,27 @@ liftoff_add_cli_test(cli_fly_taper_flat
 liftoff_add_cli_test(cli_fly_cannot_fly
   ARGS fly ${PROJECT_SOURCE_DIR}/tests/data/cannot-fly.toml --nx 33 --ny 25 --no-fields -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_cf
   PASS_REGEX "NOT CONVERGED.*reason: the slider cannot fly")
+# liftoff takeoff on a coarse nutcracker: the hybrid run takes off and writes the history, the
+# summary, the plots and snapshots; render turns the snapshots into frames; bad input is named.
+liftoff_add_cli_test(cli_takeoff_nutcracker
+  ARGS takeoff ${PROJECT_SOURCE_DIR}/examples/nutcracker.toml --nx 25 --ny 25 --startup-ms 0.2 -q
+       -o ${CMAKE_CURRENT_BINARY_DIR}/cli_takeoff_nc
+  PASS_REGEX "take-off velocity [0-9]+\\.[0-9]+ m/s.*wrote .*takeoff_history\\.csv, .*takeoff\\.json, .*takeoff_vs_time\\.png, .*takeoff_vs_speed\\.png, [0-9]+ snapshots")
+set_tests_properties(cli_takeoff_nutcracker PROPERTIES FIXTURES_SETUP takeoff_run)
+if(LIFTOFF_HAVE_RENDER)
+  liftoff_add_cli_test(cli_render_takeoff
+    ARGS render ${CMAKE_CURRENT_BINARY_DIR}/cli_takeoff_nc -o ${CMAKE_CURRENT_BINARY_DIR}/cli_takeoff_nc/png
+         --size 160x96 --no-movie
+    PASS_REGEX "rendered [1-9][0-9]* frames.*wrote .*frame_00000\\.png")
+  set_tests_properties(cli_render_takeoff PROPERTIES FIXTURES_REQUIRED takeoff_run)
+endif()
+liftoff_add_cli_test(cli_takeoff_resume_without_checkpoint
+  ARGS takeoff ${PROJECT_SOURCE_DIR}/examples/nutcracker.toml --nx 25 --ny 25 --resume -q
+       -o ${CMAKE_CURRENT_BINARY_DIR}/cli_takeoff_nothing
+  PASS_REGEX "checkpoint\\.bin: field 'checkpoint': --resume: no checkpoint")
+liftoff_add_cli_test(cli_takeoff_bad_dynamics
+  ARGS takeoff ${PROJECT_SOURCE_DIR}/tests/data/bad-dynamics.toml -q -o ${CMAKE_CURRENT_BINARY_DIR}/cli_takeoff_bad
+  PASS_REGEX "bad-dynamics\\.toml:[0-9]+: field 'dynamics\\.newmark_beta': must be at least gamma / 2")
 # liftoff tov on a coarse taper-flat case: finds the take-off speed, writes CSV, JSON and PNG.
 liftoff_add_cli_test(cli_tov_taper_flat
   ARGS tov ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 25 --ny 17 --steps 4 --max-speed 4 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_tov_tf

@@ -15,6 +15,7 @@
 
 #include "solver/attitude.hpp"
 #include "solver/case_io.hpp"
+#include "solver/error.hpp"
 #include "solver/takeoff.hpp"
 #include "tests/test_util.hpp"
 
