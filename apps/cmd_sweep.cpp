@@ -45,7 +45,8 @@ struct SweepOptions {
   bool zip = false, resume = false, fresh = false, mpi = false, dynamic = false, no_plots = false;
   int jobs = 1, nx = 0, ny = 0, monte_carlo = 0, steps = 12;
   unsigned long long seed = 1;
-  double criterion = 0.01, max_speed = 0.0;
+  double criterion = 0.01, max_speed = 0.0, startup_ms = 0.0;
+  std::vector<std::string> history;  ///< --history: two values of the first field (dynamic)
 };
 
 struct PointOptions {
@@ -397,6 +398,52 @@ void plot_histograms(const SweepRun& run, const std::string& path) {
                                 hist(fh, "take-off fly height", "fly height (nm)")}, po);
 }
 
+/// Overlaid start-up histories (the paper's Figs 8, 11, ...): trailing-edge fly height and pitch
+/// change from rest against time for two points: those whose first field has the --history
+/// values, else the first and the last point.
+std::vector<int> history_points(const SweepRun& run, const std::vector<std::string>& values) {
+  if (values.empty()) return {0, static_cast<int>(run.points().size()) - 1};
+  std::vector<int> chosen;
+  for (const std::string& v : values) {
+    int found = -1;
+    for (size_t k = 0; k < run.points().size() && found < 0; ++k)
+      if (run.points()[k][0] == v || std::strtod(run.points()[k][0].c_str(), nullptr) == std::strtod(v.c_str(), nullptr))
+        found = static_cast<int>(k);
+    if (found < 0) throw InputError("(command line)", 0, "--history", "no point has " + run.columns()[0] + " = " + v);
+    chosen.push_back(found);
+  }
+  return chosen;
+}
+
+void plot_startup(const SweepRun& run, const std::vector<std::string>& values, const std::string& path) {
+  const std::vector<int> chosen = history_points(run, values);
+  render::PlotPanel fh, pitch;
+  fh.title = "start-up: trailing-edge fly height";
+  fh.x_label = pitch.x_label = "time (ms)";
+  fh.y_label = "TE fly height (nm)";
+  pitch.title = "start-up: pitch change from rest";
+  pitch.y_label = "pitch change (urad)";
+  size_t colour = 0;
+  for (int i : chosen) {
+    const auto& h = run.results()[i].history;
+    if (h.is_null() || !h.contains("time_ms")) continue;
+    render::Series a, b;
+    a.label = b.label = describe(run, i);
+    a.colour = b.colour = kColours[colour++ % 8];
+    a.x = b.x = h["time_ms"].get<std::vector<double>>();
+    a.y = h["te_fly_height_nm"].get<std::vector<double>>();
+    b.y = h["pitch_change_urad"].get<std::vector<double>>();
+    fh.series.push_back(a);
+    pitch.series.push_back(b);
+  }
+  if (fh.series.empty()) return;
+  render::PlotOptions po;
+  po.width = 720;
+  po.panel_height = 260;
+  po.caption = "liftoff sweep --dynamic: start-up histories";
+  render::write_plot_png(path, {fh, pitch}, po);
+}
+
 void summarise(const SweepRun& run) {
   int ok = 0, failed = 0, nto = 0;
   for (const auto& r : run.results()) ok += r.status == "ok", failed += r.status == "failed", nto += r.status == "no-take-off";
@@ -435,7 +482,14 @@ Command add_sweep(CLI::App& app) {
   sub->add_flag("--resume", opt->resume, "continue the sweep in DIR (it must exist; the default resumes when it does)");
   sub->add_flag("--fresh", opt->fresh, "discard the results already in DIR and start over");
   sub->add_flag("--mpi", opt->mpi, "distribute the points over MPI ranks (implied under mpirun with > 1 rank)");
-  sub->add_flag("--dynamic", opt->dynamic, "each point a hybrid dynamic take-off run instead of quasi-static");
+  sub->add_flag("--dynamic", opt->dynamic,
+                "each point a take-off run (solver/takeoff.hpp; the case's dynamics.mode, hybrid by default) "
+                "instead of the quasi-static TOV");
+  sub->add_option("--startup-ms", opt->startup_ms, "--dynamic: length of the dynamic start-up, ms "
+                                                   "(dynamics.startup_duration_s; default: the case's)");
+  sub->add_option("--history", opt->history, "--dynamic: the two values of the first field whose start-up "
+                                             "histories DIR/startup.png overlays (default: first and last point)")
+      ->delimiter(',');
   sub->add_flag("--no-plots", opt->no_plots, "write no PNG plots");
   sub->add_option("--criterion", opt->criterion, "take-off when contact force / preload falls to this (0.01)");
   sub->add_option("--steps", opt->steps, "speed steps of each quasi-static TOV (12)");
@@ -458,6 +512,11 @@ Command add_sweep(CLI::App& app) {
     if (o.steps < 2) throw InputError("(command line)", 0, "--steps", "must be at least 2");
     Case base = load_case(o.input);
     override_grid(base, o.nx, o.ny);
+    if (o.startup_ms < 0.0)
+      throw InputError("(command line)", 0, "--startup-ms", "must be > 0, got " + std::to_string(o.startup_ms));
+    if (o.startup_ms > 0.0) base.dynamics.startup_duration_s = o.startup_ms * 1e-3;
+    if ((o.startup_ms > 0.0 || !o.history.empty()) && !o.dynamic)
+      throw InputError("(command line)", 0, o.startup_ms > 0.0 ? "--startup-ms" : "--history", "needs --dynamic");
     SweepSpec spec;
     for (const auto& s : o.set) spec.axes.push_back(parse_set_spec(s));
     for (const auto& v : o.vary) spec.vary.push_back(parse_vary_spec(v));
@@ -468,8 +527,6 @@ Command add_sweep(CLI::App& app) {
     spec.criterion = o.criterion;
     spec.steps = o.steps;
     spec.max_speed_m_s = o.max_speed;
-    if (o.dynamic && !dynamic_sweeps_available())
-      throw InputError("(command line)", 0, "--dynamic", dynamic_sweeps_unavailable_reason());
     const std::string dir = o.output_dir.empty() ? base.outputs.directory + "/sweep" : o.output_dir;
     const SweepRun::Resume resume =
         o.fresh ? SweepRun::Resume::Fresh : o.resume ? SweepRun::Resume::Require : SweepRun::Resume::Auto;
@@ -491,6 +548,7 @@ Command add_sweep(CLI::App& app) {
       std::fflush(stdout);
       // a bad --set value or path is an input error now, not a failed point per value
       if (!pending.empty()) (void)run->case_for(pending.front());
+      if (spec.dynamic) (void)history_points(*run, o.history);
       if (pending.empty()) {
         run->write();
       } else if (o.jobs == 1) {
@@ -519,6 +577,7 @@ Command add_sweep(CLI::App& app) {
       } else {
         plot_sweep(*run, dir + "/sweep.png");
       }
+      if (spec.dynamic) plot_startup(*run, o.history, dir + "/startup.png");
     }
     summarise(*run);
     std::printf("wrote %s, %s\n", run->csv_path().c_str(), run->json_path().c_str());

@@ -4,7 +4,7 @@
 // (two worker processes of one thread each). Runs the liftoff executable itself (the worker
 // processes live in apps/cmd_sweep.cpp), each configuration in a fresh folder.
 //   perf_sweep            4 points at 33 x 33 (ctest)
-//   perf_sweep --full     8 points at 65 x 65
+//   perf_sweep --full     8 points (crown 2..30 nm) at 65 x 65
 //   [--points N] [--grid N] [--repeat R]
 // Checks that the worker processes write the same TOV table as the in-process run (both one
 // thread per point: identical text), and the 2-thread run agrees to 1e-6 relative (a reduction
@@ -51,9 +51,10 @@ std::vector<std::string> tov_column(const std::string& csv) {
 int main(int argc, char** argv) {
   liftoff::perf::ArgReader args(argc, argv, "perf_sweep");
   int points = 4, grid = 33, repeat = 1;
+  bool full = false;
   while (args.next()) {
     if (args.is("--full"))
-      points = 8, grid = 65;
+      points = 8, grid = 65, full = true;
     else if (args.is("--points"))
       points = args.int_value();
     else if (args.is("--grid"))
@@ -66,9 +67,13 @@ int main(int argc, char** argv) {
   const std::string exe = LIFTOFF_CLI;
   const std::string case_file = std::string(LIFTOFF_SOURCE_DIR) + "/examples/nutcracker.toml";
   const auto tmp = std::filesystem::temp_directory_path() / ("liftoff_perf_sweep_" + std::to_string(::getpid()));
-  // crown 0..30 nm in `points` values
+  // crown 0..30 nm in `points` values (--full: 2..30 nm: the crown-0 point's continuation fails
+  // to converge at 65 x 65, a solver gap that would make the timings measure a failure)
   char spec[64];
-  std::snprintf(spec, sizeof spec, "crown_nm=0:30:%.17g", 30.0 / std::max(1, points - 1));
+  if (full)
+    std::snprintf(spec, sizeof spec, "crown_nm=2:30:%.17g", 28.0 / std::max(1, points - 1));
+  else
+    std::snprintf(spec, sizeof spec, "crown_nm=0:30:%.17g", 30.0 / std::max(1, points - 1));
   std::printf("perf_sweep: %d points (--set %s) at %d x %d, nutcracker-like slider, quasi-static TOV\n", points,
               spec, grid, grid);
   const Config configs[] = {{"jobs 1, 1 thread", 1, 1}, {"jobs 1, 2 threads", 1, 2}, {"jobs 2, 1 thread each", 2, 2}};

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The paper's parameter study (Hu & Bogy 1996, Figs 6-23) on the nutcracker-like slider:
 # six quasi-static TOV sweeps with `liftoff sweep`, their tables in $OUT/<name>/sweep.{csv,json}
-# and plots copied to docs/images/study_<name>.png (docs/study.md shows them).
+# and plots copied to docs/images/study_<name>.png (docs/study.md shows them), then a Monte Carlo
+# tolerance study of crown and camber.
 #   scripts/study.sh [GRID] [JOBS] [OUT]   (defaults: 129, 2, study-out; LIFTOFF=path/to/liftoff)
 # A killed run resumes: rerunning skips the finished points of each sweep.
 set -euo pipefail
@@ -28,4 +29,9 @@ for s in "${sweeps[@]}"; do
   "$lo" sweep "$case_file" --set "$set_spec" --nx "$grid" --ny "$grid" --jobs "$jobs" -o "$out/$name"
   cp "$out/$name/sweep.png" "$images/study_$name.png"
 done
+# Tolerance study: crown and camber spread around the design (40 samples at 65 x 65).
+echo "[study] Monte Carlo: 40 samples, crown normal(15,2), camber uniform(5,15), seed 7, 65x65"
+"$lo" sweep "$case_file" --monte-carlo 40 --vary 'crown_nm=normal(15,2)' --vary 'camber_nm=uniform(5,15)' \
+  --seed 7 --nx 65 --ny 65 --jobs "$jobs" -o "$out/monte-carlo"
+cp "$out/monte-carlo/monte_carlo.png" "$images/study_monte_carlo.png"
 echo "[study] tables in $out/*/sweep.csv, plots in $images/study_*.png"

@@ -15,6 +15,7 @@
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
 #include "solver/sweep_internal.hpp"
+#include "solver/takeoff.hpp"
 #include "solver/takeoff_qs.hpp"
 
 namespace liftoff {
@@ -284,18 +285,66 @@ SweepPointResult point_result_from_json(const nlohmann::json& j) {
   return r;
 }
 
-bool dynamic_sweeps_available() { return false; }
+namespace {
 
-std::string dynamic_sweeps_unavailable_reason() {
-  return "the dynamic (hybrid) take-off mode of sweeps needs the take-off driver (solver/takeoff.hpp, "
-         "issue #6), which this build does not have yet; run the sweep without --dynamic (quasi-static TOV)";
+/// The dynamic start-up phase of a take-off run, for overlaid plots: at most `max_rows` rows
+/// (every k-th, the last kept), time in ms, TE fly height in nm, pitch change from rest in urad.
+nlohmann::json startup_history(const TakeoffRunResult& t, size_t max_rows = 400) {
+  std::vector<const HistoryRow*> rows;
+  for (const auto& h : t.history)
+    if (h.phase == 0) rows.push_back(&h);
+  nlohmann::json j = {{"time_ms", nlohmann::json::array()},
+                      {"disk_rpm", nlohmann::json::array()},
+                      {"te_fly_height_nm", nlohmann::json::array()},
+                      {"pitch_change_urad", nlohmann::json::array()}};
+  if (rows.empty()) return j;
+  const size_t stride = (rows.size() + max_rows - 1) / max_rows;
+  std::vector<size_t> keep;
+  for (size_t k = 0; k < rows.size(); k += stride) keep.push_back(k);
+  if (keep.back() != rows.size() - 1) keep.push_back(rows.size() - 1);
+  for (size_t k : keep) {
+    const HistoryRow& h = *rows[k];
+    j["time_ms"].push_back(h.time_s * 1e3);
+    j["disk_rpm"].push_back(h.disk_rpm);
+    j["te_fly_height_nm"].push_back(h.te_fly_height_m * 1e9);
+    j["pitch_change_urad"].push_back((h.pitch_rad - t.at_rest.pitch_rad) * 1e6);
+  }
+  return j;
 }
+
+SweepPointResult dynamic_point(const Case& c, const SweepSpec& spec) {
+  SweepPointResult r;
+  TakeoffRunOptions o;  // no output folder: nothing written
+  o.write_snapshots = false;
+  o.criterion = spec.criterion;
+  const TakeoffRunResult t = run_takeoff(c, o);
+  if (t.found) {
+    r.status = "ok";
+    r.take_off_velocity_m_s = t.take_off_velocity_m_s;
+    r.take_off_rpm = t.take_off_rpm;
+    r.take_off_fly_height_m = t.take_off_fly_height_m;
+  } else {
+    r.status = t.completed ? "no-take-off" : "failed";
+    r.message = t.message;
+  }
+  if (!t.history.empty()) {
+    r.max_te_fly_height_startup_m = t.max_te_fly_height_startup_m;
+    r.history = startup_history(t);
+  }
+  return r;
+}
+
+}  // namespace
 
 SweepPointResult compute_sweep_point(const Case& c, const SweepSpec& spec) {
   SweepPointResult r;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    if (spec.dynamic) throw Error(dynamic_sweeps_unavailable_reason());
+    if (spec.dynamic) {
+      r = dynamic_point(c, spec);
+      r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return r;
+    }
     TakeoffOptions o;
     o.criterion = spec.criterion;
     o.steps = spec.steps;

@@ -40,7 +40,7 @@ struct SweepSpec {
   std::vector<SweepDistribution> vary;     ///< --vary (Monte Carlo); axes must then be empty
   int monte_carlo_samples = 0;             ///< > 0: Monte Carlo study
   std::uint64_t seed = 1;
-  bool dynamic = false;                    ///< point = dynamic take-off run (solver/takeoff.hpp)
+  bool dynamic = false;                    ///< point = take-off run (solver/takeoff.hpp)
   double criterion = 0.01;                 ///< take-off: contact force / preload
   int steps = 12;                          ///< quasi-static speed steps
   double max_speed_m_s = 0.0;              ///< <= 0: the case's rpm
@@ -99,12 +99,11 @@ struct SweepPointResult {
 nlohmann::json point_result_json(const SweepPointResult& r);
 SweepPointResult point_result_from_json(const nlohmann::json& j);
 
-/// Whether spec.dynamic points can be computed in this build, and if not, why.
-bool dynamic_sweeps_available();
-std::string dynamic_sweeps_unavailable_reason();
-
-/// Computes one point for the spec's mode (quasi-static TOV by default). Never throws: a failure
-/// becomes status "failed" with the message.
+/// Computes one point for the spec's mode: the quasi-static TOV (solver/takeoff_qs.hpp), or with
+/// spec.dynamic a take-off run (solver/takeoff.hpp: run_takeoff, the case's dynamics settings,
+/// nothing written), which also gives max_te_fly_height_startup_m and the start-up history
+/// (phase-0 rows, at most 400: time_ms, disk_rpm, te_fly_height_nm, pitch_change_urad from
+/// rest). Never throws: a failure becomes status "failed" with the message.
 SweepPointResult compute_sweep_point(const Case& c, const SweepSpec& spec);
 
 /// A sweep in a folder: DIR/sweep.json (spec, columns, results) and DIR/sweep.csv, both
