@@ -118,6 +118,8 @@ struct AttitudeSolver::Impl {
   bool have_ff = false;
 
   double setup_rpm = 0.0;  // rpm of the bearing numbers of the last Reynolds set-up
+  double tolerance_override = 0.0;  // > 0: set_reynolds_tolerance
+  bool quadratic_stop = false;
 
   void setup_reynolds() {
     setup_rpm = op.rpm;
@@ -128,9 +130,11 @@ struct AttitudeSolver::Impl {
     ReynoldsOptions o = ropt;
     o.scheme = c.numerics.scheme;
     if (c.numerics.reynolds_tolerance > 0.0) o.tolerance = c.numerics.reynolds_tolerance;
+    if (tolerance_override > 0.0) o.tolerance = tolerance_override;
     rey.setup(clr.grid, ff, compute_bearing_numbers(clr.grid, c.air, c.reference_height_m, op),
               c.reference_height_m, o);
     if (linear) rey.set_linear_solver(linear);
+    if (tolerance_override > 0.0) rey.set_tolerance(tolerance_override, quadratic_stop);
   }
 
   AttitudeLoads evaluate(const Attitude& a) {
@@ -230,6 +234,8 @@ void AttitudeSolver::setup(const Case& c, const Grid& grid, const OperatingPoint
   Kokkos::deep_copy(m.P, 1.0);
   Kokkos::deep_copy(m.P_base, 1.0);
   m.ropt = ReynoldsOptions{};
+  m.tolerance_override = 0.0;
+  m.quadratic_stop = false;
   m.have_ff = false;
   m.ropt.throw_on_nonconvergence = true;
   m.setup_reynolds();
@@ -311,6 +317,12 @@ AttitudeLoads AttitudeSolver::evaluate_transient(const Attitude& a, const Transi
   m.reynolds_iterations += st.iterations;
   m.reynolds_seconds += st.seconds;
   return m.loads_at(a);
+}
+
+void AttitudeSolver::set_reynolds_tolerance(double tolerance, bool quadratic_stop) {
+  impl_->tolerance_override = tolerance;
+  impl_->quadratic_stop = quadratic_stop;
+  impl_->rey.set_tolerance(tolerance, quadratic_stop);
 }
 
 void AttitudeSolver::set_pressure(ConstView2D P) { Kokkos::deep_copy(impl_->P, P); }

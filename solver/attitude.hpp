@@ -124,6 +124,9 @@ class AttitudeSolver {
   /// solved at zero disk speed too (pure squeeze film); Coulomb friction acts when rpm > 0.
   /// Throws liftoff::Error when the Reynolds solve fails.
   AttitudeLoads evaluate_transient(const Attitude& a, const TransientHistory& hist);
+  /// Nonlinear tolerance of the Reynolds solves from now on (default: numerics.reynolds_tolerance).
+  /// quadratic_stop: see ReynoldsSolver::set_tolerance.
+  void set_reynolds_tolerance(double tolerance, bool quadratic_stop = false);
   /// Sets the current pressure (the warm start of the next solve); P is (nx, ny), p / p_a.
   void set_pressure(ConstView2D P);
   /// Reynolds solves and their nonlinear iterations so far (all evaluations).

@@ -208,7 +208,7 @@ struct Dynamics {
   double start_time_s = 1e-5;   ///< the disk starts turning here (the paper: 0.01 ms)
   /// Hybrid: the dynamic phase lasts at least this long, then until the start-up transient has
   /// decayed (|pitch rate| below decay_pitch_rate over decay_window), at most 4x this long.
-  double startup_duration_s = 2e-3;
+  double startup_duration_s = 1e-3;
   double decay_pitch_rate_rad_per_s = 0.05;
   double decay_window_s = 2e-4;
   /// Dynamic mode: the run stops at take-off plus this, or at end_time_s (0: no limit).
@@ -223,6 +223,10 @@ struct Dynamics {
   /// angles in urad) is at most this relative to max(|value|, 1 nm or 1 urad).
   double coupling_tolerance = 1e-4;
   int max_coupling_iterations = 25;
+  /// Nonlinear tolerance of each time step's Reynolds solve (relative pressure update; the
+  /// steady solves keep numerics.reynolds_tolerance): 1e-6 lets a well warm-started step
+  /// converge in one Newton iteration while the forces stay 100x finer than the coupling.
+  double reynolds_tolerance = 1e-6;
   /// Hybrid: speed step of the quasi-static continuation (m/s).
   double qs_speed_step_m_s = 0.05;
   double snapshot_interval_s = 1e-4;  ///< field snapshots (0: none)

@@ -615,6 +615,7 @@ void read_dynamics(Section& s, Dynamics& d) {
   d.coupling_tolerance = s.number_or("coupling_tolerance", kSI, d.coupling_tolerance);
   d.max_coupling_iterations = static_cast<int>(
       s.integer("max_coupling_iterations", 1, 1000).value_or(d.max_coupling_iterations));
+  d.reynolds_tolerance = s.number_or("reynolds_tolerance", kSI, d.reynolds_tolerance);
   d.qs_speed_step_m_s = s.number_or("qs_speed_step_m_s", kSI, d.qs_speed_step_m_s);
   d.snapshot_interval_s = s.number_or("snapshot_interval_s", kSI, d.snapshot_interval_s);
   d.checkpoint_every =
@@ -1024,6 +1025,7 @@ std::string write_case_toml(const Case& c) {
   w.num("error_tolerance_nm", dy.error_tolerance_m, kNM);
   w.num("coupling_tolerance", dy.coupling_tolerance, kSI);
   w.integer("max_coupling_iterations", dy.max_coupling_iterations);
+  w.num("reynolds_tolerance", dy.reynolds_tolerance, kSI);
   w.num("qs_speed_step_m_s", dy.qs_speed_step_m_s, kSI);
   w.num("snapshot_interval_s", dy.snapshot_interval_s, kSI);
   w.integer("checkpoint_every", dy.checkpoint_every);

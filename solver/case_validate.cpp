@@ -289,6 +289,7 @@ void validate_case(const Case& c, const FieldOrigins& o) {
     ck.fail("dynamics.dt_s", "needs dt_min_s <= dt_s <= dt_max_s");
   ck.positive("dynamics.error_tolerance_nm", dy.error_tolerance_m, "m");
   ck.range("dynamics.coupling_tolerance", dy.coupling_tolerance, 1e-12, 0.1, "");
+  ck.range("dynamics.reynolds_tolerance", dy.reynolds_tolerance, 1e-14, 1e-3, "");
   ck.positive("dynamics.qs_speed_step_m_s", dy.qs_speed_step_m_s, "m/s");
   ck.non_negative("dynamics.snapshot_interval_s", dy.snapshot_interval_s, "s");
   // air

@@ -61,6 +61,7 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
   Kokkos::deep_copy(lam_y_ref_, bn_.lambda_yface);
   lambda_centre_ref_ = bn_.lambda_centre;
   speed_scale_ = 1.0;
+  quadratic_stop_ = false;
   const double invL = 1.0 / grid.length_m;
   const Grid1D& gx = grid.x;
   const Grid1D& gy = grid.y;
@@ -129,6 +130,12 @@ void ReynoldsSolver::set_speed_scale(double scale) {
                        ReynoldsScaleField{bn_.lambda_xface, lam_x_ref_, scale});
   Kokkos::parallel_for("liftoff::Reynolds::scale_lambda_y", policy(nx_, ny_ + 1),
                        ReynoldsScaleField{bn_.lambda_yface, lam_y_ref_, scale});
+}
+
+void ReynoldsSolver::set_tolerance(double tolerance, bool quadratic_stop) {
+  LIFTOFF_REQUIRE(tolerance > 0.0 && std::isfinite(tolerance), "ReynoldsSolver::set_tolerance: must be > 0");
+  opt_.tolerance = tolerance;
+  quadratic_stop_ = quadratic_stop && opt_.method == NonlinearMethod::Newton;
 }
 
 LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {
@@ -359,7 +366,13 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
       dmax = 0.0;
       Kokkos::parallel_reduce("liftoff::Reynolds::update", pol, ReynoldsUpdate{P, dP, Pt, alpha},
                               Kokkos::Max<double>(dmax));
-      small = alpha == 1.0 && dmax <= opt_.tolerance * pmax;
+      small = alpha == 1.0 && (dmax <= opt_.tolerance * pmax ||
+                               (quadratic_stop_ && dmax * dmax <= opt_.tolerance * pmax * pmax));
+      if (small && quadratic_stop_) {  // converged: the take-off's steps skip the last residual
+        rt = r;                         // (final_residual is then the one before the last step)
+        accepted = true;
+        break;
+      }
       rt = residual_at(Pt, false);
       if (small || rt <= (1.0 - 1e-4 * alpha) * r || !(r > 0.0)) {
         accepted = true;

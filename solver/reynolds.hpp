@@ -114,6 +114,11 @@ class ReynoldsSolver {
   /// speed: scale = rpm / rpm at setup). No allocation: the take-off run changes the disk speed
   /// every time step. The squeeze factor sigma_t does not depend on the speed.
   void set_speed_scale(double scale);
+  /// Changes the nonlinear convergence tolerance (options().tolerance) without a new set-up.
+  /// quadratic_stop (Newton only): also converged after a full step of relative size <=
+  /// sqrt(tolerance), since Newton's next update would be about its square (the take-off's
+  /// time steps, well warm-started, then need one Newton iteration instead of two).
+  void set_tolerance(double tolerance, bool quadratic_stop = false);
   double speed_scale() const { return speed_scale_; }
 
   /// Nondimensional residual R(P) at P (2-norm over all nodes, as residual_history), steady.
@@ -142,6 +147,7 @@ class ReynoldsSolver {
   BearingNumbers bn_;
   double hm_ = 1.0;
   double speed_scale_ = 1.0, lambda_centre_ref_ = 0.0;
+  bool quadratic_stop_ = false;
   View2D lam_x_ref_, lam_y_ref_;  ///< bearing numbers as given at setup
   int nx_ = 0, ny_ = 0;
   double residual_l2() const;  ///< 2-norm of R_ (deterministic)

@@ -895,6 +895,7 @@ TakeoffRunResult TakeoffRun::run() {
     rest_equilibrium();
     maybe_snapshot(0.0, 0.0, last_att_, last_loads_, solver_, true);
   }
+  solver_.set_reynolds_tolerance(dyn_.reynolds_tolerance, /*quadratic_stop=*/true);
   // ---- dynamic phase
   const auto td0 = std::chrono::steady_clock::now();
   const double t_cap = dyn_.start_time_s + 4.0 * dyn_.startup_duration_s;

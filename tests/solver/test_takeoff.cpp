@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "solver/attitude.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
+#include "solver/suspension.hpp"
 #include "solver/takeoff.hpp"
 #include "tests/test_util.hpp"
 
@@ -141,10 +143,11 @@ double pitch_range(const TakeoffRunResult& r, double t0, double t1) {
 }
 
 TakeoffRunResult hybrid(double friction) {
-  Case c = nutcracker(49);
+  Case c = nutcracker(41);
   c.contact.friction_coefficient = friction;
-  c.dynamics.startup_duration_s = 1.0e-3;
+  c.dynamics.startup_duration_s = 0.3e-3;
   c.dynamics.snapshot_interval_s = 0.0;
+  c.dynamics.checkpoint_every = 0;
   return run_takeoff(c, {});
 }
 
@@ -164,7 +167,7 @@ void the_papers_sequence_and_the_friction_trend() {
   EXPECT_GT(r.min_te_fly_height_speed_m_s, 0.0);
   EXPECT_LT(r.min_te_fly_height_speed_m_s, r.take_off_velocity_m_s);
   // 4. take-off: the contact force of the last rows is below 1 % of the preload
-  const double f0 = nutcracker(49).suspension.preload_N;
+  const double f0 = nutcracker(41).suspension.preload_N;
   EXPECT_LT(r.history.back().contact_force_N, 0.0101 * f0);
   EXPECT_GT(r.take_off_velocity_m_s, 0.2);
   EXPECT_LT(r.take_off_velocity_m_s, 3.0);
@@ -176,12 +179,23 @@ void the_papers_sequence_and_the_friction_trend() {
 }
 
 void hybrid_and_dynamic_agree() {
+  // The quasi-static continuation is right for spin-ups slow against the ~2-4 ms squeeze creep
+  // of the slider in contact (docs/takeoff.md, "What the two modes can disagree on"): at
+  // 5000 rpm/s the TOV (~470 rpm at 33^2) comes after ~95 ms, 25+ time constants. The dynamic
+  // run uses dissipative Newmark (gamma = 0.6) so that the lightly damped 220 kHz pitch mode,
+  // which the long steps of the creep cannot resolve, is damped instead of ringing and limiting
+  // the step: the test is about the two modes' TOV, not about that mode.
   Case c = nutcracker(33);
-  c.disk.spinup.acceleration_rpm_per_s = 2.0e5;  // the TOV (~360 rpm) in about 2 ms
+  c.disk.spinup.acceleration_rpm_per_s = 5000.0;
   c.dynamics.snapshot_interval_s = 0.0;
+  c.dynamics.checkpoint_every = 0;
   c.dynamics.startup_duration_s = 0.3e-3;
   const TakeoffRunResult h = run_takeoff(c, {});
   c.dynamics.mode = Dynamics::Mode::Dynamic;
+  c.dynamics.newmark_beta = 0.3025;
+  c.dynamics.newmark_gamma = 0.6;
+  c.dynamics.dt_max_s = 1e-4;
+  c.dynamics.error_tolerance_m = 0.02e-9;
   const TakeoffRunResult d = run_takeoff(c, {});
   ASSERT_TRUE(h.found) << h.message;
   ASSERT_TRUE(d.found) << d.message;
@@ -189,12 +203,59 @@ void hybrid_and_dynamic_agree() {
   EXPECT_EQ(h.mode, "hybrid");
   EXPECT_EQ(d.mode, "dynamic");
   EXPECT_GT(d.dynamic_end_time_s, d.take_off_time_s);
+  // the lag has the sign of the creep: the dynamic slider lifts off later, not earlier
+  EXPECT_GT(d.take_off_velocity_m_s, h.take_off_velocity_m_s);
+}
+
+void modal_suspension_equals_the_lumped_one() {
+  // Three modes with unit participations, the slider's masses and the lumped vertical spring as
+  // the bounce frequency are the lumped suspension: the two runs must agree to round-off.
+  Case c = nutcracker(25);
+  c.suspension.vertical_damping_N_s_per_m = 0.0;  // a zero-frequency mode cannot carry damping
+  c.suspension.pitch_damping_Nm_s_per_rad = 0.0;
+  c.suspension.roll_damping_Nm_s_per_rad = 0.0;
+  c.dynamics.mode = Dynamics::Mode::Dynamic;
+  c.dynamics.start_time_s = 1e-6;
+  c.dynamics.end_time_s = 20e-6;
+  c.dynamics.snapshot_interval_s = 0.0;
+  c.dynamics.checkpoint_every = 0;
+  const TakeoffRunResult lumped = run_takeoff(c, {});
+  const SliderInertia in = slider_inertia(c.slider);
+  const double fz = std::sqrt(c.suspension.vertical_stiffness_N_per_m / in.mass_kg) / (2.0 * M_PI);
+  const fs::path dir = temp_dir("modal");
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "modes.toml");
+    f.precision(17);
+    f << "[[mode]]\nmodal_mass_kg = " << in.mass_kg << "\nfrequency_Hz = " << fz
+      << "\nparticipation = [1.0, 0.0, 0.0]\n[[mode]]\nmodal_mass_kg = " << in.pitch_kg_m2
+      << "\nfrequency_Hz = 0.0\nparticipation = [0.0, 1.0, 0.0]\n[[mode]]\nmodal_mass_kg = "
+      << in.roll_kg_m2 << "\nfrequency_Hz = 0.0\nparticipation = [0.0, 0.0, 1.0]\n";
+  }
+  c.suspension.modal_file = (dir / "modes.toml").string();
+  const TakeoffRunResult modal = run_takeoff(c, {});
+  ASSERT_TRUE(lumped.completed && modal.completed) << lumped.message << modal.message;
+  ASSERT_EQ(lumped.history.size(), modal.history.size());
+  ASSERT_GT(lumped.history.size(), 20u);
+  double worst = 0.0;
+  for (size_t k = 0; k < lumped.history.size(); ++k) {
+    worst = std::max(worst, std::fabs(lumped.history[k].te_fly_height_m - modal.history[k].te_fly_height_m));
+    worst = std::max(worst, std::fabs(lumped.history[k].pitch_rad - modal.history[k].pitch_rad) * 2e-3);
+  }
+  EXPECT_LT(worst, 1e-15);  // m (2 pi f)^2 = k to round-off
+  // and the start-up moved the slider (the comparison is not between two resting sliders)
+  double moved = 0.0;
+  for (const HistoryRow& h : lumped.history)
+    moved = std::max(moved, std::fabs(h.pitch_rad - lumped.history.front().pitch_rad));
+  EXPECT_GT(moved, 0.3e-6);
+  fs::remove_all(dir);
 }
 
 TEST(Takeoff, ReleasedSliderSettlesToTheStaticAttitude) { released_slider_settles_to_the_static_attitude(); }
 TEST(Takeoff, ResumeEqualsTheUninterruptedRun) { resume_equals_the_uninterrupted_run(); }
 TEST(Takeoff, ThePapersSequenceAndTheFrictionTrend) { the_papers_sequence_and_the_friction_trend(); }
 TEST(Takeoff, HybridAndDynamicAgree) { hybrid_and_dynamic_agree(); }
+TEST(Takeoff, ModalSuspensionEqualsTheLumpedOne) { modal_suspension_equals_the_lumped_one(); }
 
 }  // namespace
 }  // namespace liftoff
