@@ -229,7 +229,7 @@ struct Dynamics {
   double reynolds_tolerance = 1e-6;
   /// Hybrid: speed step of the quasi-static continuation (m/s).
   double qs_speed_step_m_s = 0.05;
-  double snapshot_interval_s = 1e-4;  ///< field snapshots (0: none)
+  double snapshot_interval_s = 2.5e-5;  ///< field snapshots (0: none)
   int checkpoint_every = 500;         ///< steps between checkpoints (0: none)
 };
 
