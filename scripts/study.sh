@@ -34,4 +34,26 @@ echo "[study] Monte Carlo: 40 samples, crown normal(15,2), camber uniform(5,15),
 "$lo" sweep "$case_file" --monte-carlo 40 --vary 'crown_nm=normal(15,2)' --vary 'camber_nm=uniform(5,15)' \
   --seed 7 --nx 65 --ny 65 --jobs "$jobs" -o "$out/monte-carlo"
 cp "$out/monte-carlo/monte_carlo.png" "$images/study_monte_carlo.png"
+# Start-up histories for two values of each parameter (the paper's Figs 8, 11, 14, 17, 20, 23):
+# hybrid take-off runs, 1 ms dynamic start-up, on a coarser grid (a dynamic point costs ~50x a
+# quasi-static one). DYNAMIC=0 skips them.
+if [ "${DYNAMIC:-1}" != "0" ]; then
+  dgrid="${DYNAMIC_GRID:-49}"
+  declare -a pairs=(
+    "crown crown_nm=5,25"
+    "camber camber_nm=5,25"
+    "twist twist_nm=-10,10"
+    "taper taper_angle_rad=0.005,0.03"
+    "sigma sigma_nm=2,6"
+    "friction friction_coefficient=0.1,0.5"
+  )
+  for s in "${pairs[@]}"; do
+    name="${s%% *}"
+    set_spec="${s#* }"
+    echo "[study] start-up $name: --set $set_spec --dynamic at ${dgrid}x${dgrid}"
+    "$lo" sweep "$case_file" --set "$set_spec" --dynamic --startup-ms 1 --nx "$dgrid" --ny "$dgrid" \
+      --jobs "$jobs" -o "$out/startup-$name"
+    cp "$out/startup-$name/startup.png" "$images/study_startup_$name.png"
+  done
+fi
 echo "[study] tables in $out/*/sweep.csv, plots in $images/study_*.png"

@@ -1,12 +1,14 @@
 // Sweeps (solver/sweep.hpp): --set / --vary parsing, grid and zip points, case fields set by their
 // TOML path against the reader's own parse of the edited file, the result table and its resume
-// (with a fake point function: no solver runs here), Monte Carlo reproducibility and moments,
-// and the statistics against hand-computed values.
+// (with a fake point function), Monte Carlo reproducibility and moments, the statistics against
+// hand-computed values, and one dynamic point against the quasi-static one (the only solver runs).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -402,6 +404,53 @@ void statistics_match_hand_computed_values() {
   EXPECT_NEAR(p.correlation, std::sqrt(expl / (expl + 0.0014)), 1e-12);
 }
 
+// ---------------------------------------------------------------- dynamic points
+
+/// A --dynamic point (hybrid take-off run: dynamic start-up, then the quasi-static continuation)
+/// on a coarse nutcracker: its TOV is the quasi-static point's (the continuation uses the same
+/// criterion and the start-up transient has decayed), it reports the start-up maximum of the
+/// trailing-edge fly height, and its history starts at rest (pitch change 0) and runs forward.
+void dynamic_point_agrees_with_the_quasi_static_one() {
+  Case c = load_case(test::source_path("examples/nutcracker.toml"));
+  c.numerics.grid.nx = 33;
+  c.numerics.grid.ny = 33;
+  c.numerics.grid.x_sections.clear();
+  c.numerics.grid.y_sections.clear();
+  c.dynamics.startup_duration_s = 2e-4;
+  SweepSpec qs, dyn;
+  dyn.dynamic = true;
+  const SweepPointResult a = compute_sweep_point(c, qs), b = compute_sweep_point(c, dyn);
+  ASSERT_EQ(a.status, "ok") << a.message;
+  ASSERT_EQ(b.status, "ok") << b.message;
+  std::printf("quasi-static TOV %.5f m/s (%.1f s), hybrid %.5f m/s (%.1f s), start-up TE max %.3f nm\n",
+              a.take_off_velocity_m_s, a.wall_time_s, b.take_off_velocity_m_s, b.wall_time_s,
+              b.max_te_fly_height_startup_m * 1e9);
+  // both locate the TOV to 0.1 % (speed_tolerance); allow 0.5 % for the different start states
+  EXPECT_NEAR(b.take_off_velocity_m_s, a.take_off_velocity_m_s, 5e-3 * a.take_off_velocity_m_s);
+  EXPECT_NEAR(b.take_off_fly_height_m, a.take_off_fly_height_m, 2e-2 * a.take_off_fly_height_m);
+  EXPECT_LT(a.max_te_fly_height_startup_m, 0.0);  // quasi-static: not computed
+  ASSERT_TRUE(b.history.contains("time_ms"));
+  const auto t = b.history["time_ms"].get<std::vector<double>>();
+  const auto h = b.history["te_fly_height_nm"].get<std::vector<double>>();
+  const auto p = b.history["pitch_change_urad"].get<std::vector<double>>();
+  ASSERT_GE(t.size(), 10u);
+  EXPECT_LE(t.size(), 401u);
+  EXPECT_EQ(h.size(), t.size());
+  EXPECT_EQ(p[0], 0.0);
+  for (size_t k = 1; k < t.size(); ++k) EXPECT_GT(t[k], t[k - 1]);
+  EXPECT_GE(t.back(), 0.2 - 1e-9);  // the start-up lasts at least startup_duration_s
+  double hmax = 0.0;
+  for (double x : h) hmax = std::max(hmax, x);
+  // the reported maximum is over every step, the history a subsample of them
+  EXPECT_GE(b.max_te_fly_height_startup_m * 1e9, hmax - 1e-9);
+  EXPECT_LT(b.max_te_fly_height_startup_m * 1e9, hmax * 1.05);
+  // and it survives the result JSON (what worker processes and MPI ranks send)
+  const SweepPointResult back = point_result_from_json(point_result_json(b));
+  EXPECT_EQ(back.max_te_fly_height_startup_m, b.max_te_fly_height_startup_m);
+  EXPECT_EQ(back.take_off_velocity_m_s, b.take_off_velocity_m_s);
+  EXPECT_EQ(back.history, b.history);
+}
+
 TEST(Sweep, RangesAreInclusiveAndRoundingFree) { ranges_are_inclusive_and_rounding_free(); }
 TEST(Sweep, ListsKeepWordsAndNormaliseNumbers) { lists_keep_words_and_normalise_numbers(); }
 TEST(Sweep, BadSpecsNameTheSetText) { bad_specs_name_the_set_text(); }
@@ -413,6 +462,7 @@ TEST(Sweep, AFailingPointIsRecordedAndTheSweepGoesOn) { a_failing_point_is_recor
 TEST(Sweep, MonteCarloIsReproducible) { monte_carlo_is_reproducible(); }
 TEST(Sweep, SampleMomentsWithinStatisticalTolerance) { sample_moments_within_statistical_tolerance(); }
 TEST(Sweep, StatisticsMatchHandComputedValues) { statistics_match_hand_computed_values(); }
+TEST(Sweep, DynamicPointAgreesWithTheQuasiStaticOne) { dynamic_point_agrees_with_the_quasi_static_one(); }
 
 }  // namespace
 }  // namespace liftoff
