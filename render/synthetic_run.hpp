@@ -1,6 +1,5 @@
 #pragma once
-// A synthetic run directory for the renderer's tests and demos, written before the take-off
-// driver (`liftoff takeoff`, issue #6) exists. NOT physics: a Gaussian pressure bump travels
+// A synthetic run directory for the renderer's tests and demos (no solver needed). NOT physics: a Gaussian pressure bump travels
 // from the leading to the trailing edge over the real slider geometry while a made-up attitude
 // lifts the slider off the disk; spacing and contact pressure follow from that attitude and the
 // geometry. Real runs come from `liftoff takeoff`. Host code only; always built.
