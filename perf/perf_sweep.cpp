@@ -19,6 +19,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "perf/perf_args.hpp"
@@ -44,6 +45,14 @@ std::vector<std::string> tov_column(const std::string& csv) {
     out.push_back(b);
   }
   return out;
+}
+
+/// The 1-minute load average (other processes compete for the cores: say how much).
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1.0;
+  f >> l;
+  return l;
 }
 
 }  // namespace
@@ -78,6 +87,7 @@ int main(int argc, char** argv) {
               spec, grid, grid);
   const Config configs[] = {{"jobs 1, 1 thread", 1, 1}, {"jobs 1, 2 threads", 1, 2}, {"jobs 2, 1 thread each", 2, 2}};
   double best[3] = {1e300, 1e300, 1e300};
+  std::printf("load average before: %.2f on %u cores\n", load_average(), std::thread::hardware_concurrency());
   std::vector<std::string> reference;
   bool same = true;
   for (int r = 0; r < repeat; ++r)
@@ -118,6 +128,7 @@ int main(int argc, char** argv) {
   std::printf("2-job speed-up over 1 job (1 thread): %.2fx; over 1 job with 2 threads: %.2fx\n", best[0] / best[2],
               best[1] / best[2]);
   std::printf("tables agree across configurations: %s\n", same ? "yes" : "NO");
+  std::printf("load average after: %.2f (this benchmark adds up to 2)\n", load_average());
   std::filesystem::remove_all(tmp);
   return same ? 0 : 1;
 }
