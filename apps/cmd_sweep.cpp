@@ -472,10 +472,12 @@ Command add_sweep(CLI::App& app) {
   sub->add_option("case", opt->input, "TOML case or CML run.dat")->required();
   sub->add_option("--set", opt->set,
                   "NAME=lo:hi:step or NAME=v1,v2,...: a swept field (dotted TOML key, or crown_nm, camber_nm, "
-                  "twist_nm, taper_angle_rad, sigma_nm, friction_coefficient); repeat for a grid");
+                  "twist_nm, taper_angle_rad, sigma_nm, friction_coefficient); repeat for a grid")
+      ->allow_extra_args(false);  // one value per --set: the case may follow
   sub->add_flag("--zip", opt->zip, "advance the --set lists together instead of a full grid");
   sub->add_option("--monte-carlo", opt->monte_carlo, "Monte Carlo study with N samples of the --vary fields");
-  sub->add_option("--vary", opt->vary, "NAME=normal(mean,std) or NAME=uniform(lo,hi); repeatable");
+  sub->add_option("--vary", opt->vary, "NAME=normal(mean,std) or NAME=uniform(lo,hi); repeatable")
+      ->allow_extra_args(false);
   sub->add_option("--seed", opt->seed, "Monte Carlo seed (1)");
   sub->add_option("-o,--output", opt->output_dir, "output folder (default: the case's outputs.directory/sweep)");
   sub->add_option("--jobs,-j", opt->jobs, "points computed at once in worker processes (1: in this process)");
