@@ -20,7 +20,8 @@ nlohmann::json equilibrium_json(const EquilibriumResult& r, const std::vector<st
 nlohmann::json equilibria_json(const std::vector<EquilibriumResult>& rs,
                                const std::vector<std::string>& poi_names);
 
-/// Writes j (indented) to path; throws liftoff::Error naming the path if it cannot.
+/// Writes j (indented) to path through a temporary file and a rename; throws liftoff::Error
+/// naming the path if it cannot.
 void write_json_file(const nlohmann::json& j, const std::string& path);
 
 }  // namespace liftoff
