@@ -85,7 +85,7 @@ void report(const SweepRun& run, const SweepPointResult& r, int done, int total)
 /// Runs the pending points in up to `jobs` worker processes at a time, each computing one point
 /// from a case file in DIR/work/ and writing its result JSON there.
 void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
-  const std::string work = run.json_path().substr(0, run.json_path().size() - 10) + "/work";
+  const std::string work = run.dir() + "/work";
   std::filesystem::create_directories(work);
   // threads per worker: jobs x threads <= the thread budget (OMP_NUM_THREADS, else the cores)
   int budget = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

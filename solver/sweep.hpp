@@ -129,6 +129,7 @@ class SweepRun {
   void record(const SweepPointResult& r);
   /// Rewrites the table (called by record; after the last point it also adds the statistics).
   void write() const;
+  const std::string& dir() const { return dir_; }
   std::string json_path() const { return dir_ + "/sweep.json"; }
   std::string csv_path() const { return dir_ + "/sweep.csv"; }
   nlohmann::json table_json() const;
