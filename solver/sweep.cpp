@@ -263,6 +263,9 @@ nlohmann::json point_result_json(const SweepPointResult& r) {
   j["take_off_fly_height_nm"] = ok ? nlohmann::json(r.take_off_fly_height_m * 1e9) : nlohmann::json();
   j["max_te_fly_height_startup_nm"] =
       r.max_te_fly_height_startup_m >= 0 ? nlohmann::json(r.max_te_fly_height_startup_m * 1e9) : nlohmann::json();
+  j["min_te_fly_height_nm"] = r.min_te_fly_height_m >= 0 ? nlohmann::json(r.min_te_fly_height_m * 1e9) : nlohmann::json();
+  j["min_te_fly_height_speed_m_s"] =
+      r.min_te_fly_height_speed_m_s >= 0 ? nlohmann::json(r.min_te_fly_height_speed_m_s) : nlohmann::json();
   j["wall_time_s"] = r.wall_time_s;
   if (!r.history.is_null()) j["history"] = r.history;
   return j;
@@ -280,6 +283,8 @@ SweepPointResult point_result_from_json(const nlohmann::json& j) {
   r.take_off_rpm = num("take_off_rpm", 1.0, 0.0);
   r.take_off_fly_height_m = num("take_off_fly_height_nm", 1e-9, 0.0);
   r.max_te_fly_height_startup_m = num("max_te_fly_height_startup_nm", 1e-9, -1.0);
+  r.min_te_fly_height_m = num("min_te_fly_height_nm", 1e-9, -1.0);
+  r.min_te_fly_height_speed_m_s = num("min_te_fly_height_speed_m_s", 1.0, -1.0);
   r.wall_time_s = num("wall_time_s", 1.0, 0.0);
   if (j.contains("history")) r.history = j["history"];
   return r;
@@ -329,6 +334,10 @@ SweepPointResult dynamic_point(const Case& c, const SweepSpec& spec) {
   }
   if (!t.history.empty()) {
     r.max_te_fly_height_startup_m = t.max_te_fly_height_startup_m;
+    if (t.min_te_fly_height_m > 0.0) {
+      r.min_te_fly_height_m = t.min_te_fly_height_m;
+      r.min_te_fly_height_speed_m_s = t.min_te_fly_height_speed_m_s;
+    }
     r.history = startup_history(t);
   }
   return r;
@@ -507,7 +516,7 @@ void SweepRun::write() const {
   std::ostringstream csv;
   for (const auto& c : columns_) csv << c << ",";
   csv << "take_off_velocity_m_s,take_off_fly_height_nm,status,wall_time_s,take_off_rpm,"
-         "max_te_fly_height_startup_nm,point\n";
+         "max_te_fly_height_startup_nm,min_te_fly_height_nm,min_te_fly_height_speed_m_s,point\n";
   char b[200];
   for (size_t k = 0; k < results_.size(); ++k) {
     const auto& r = results_[k];
@@ -528,11 +537,14 @@ void SweepRun::write() const {
       csv << b;
     }
     csv << ",";
-    if (r.max_te_fly_height_startup_m >= 0) {
-      std::snprintf(b, sizeof b, "%.9g", r.max_te_fly_height_startup_m * 1e9);
-      csv << b;
+    for (double v : {r.max_te_fly_height_startup_m * 1e9, r.min_te_fly_height_m * 1e9, r.min_te_fly_height_speed_m_s}) {
+      if (v >= 0) {
+        std::snprintf(b, sizeof b, "%.9g", v);
+        csv << b;
+      }
+      csv << ",";
     }
-    csv << "," << k << "\n";
+    csv << k << "\n";
   }
   write_file_atomic(csv_path(), csv.str());
 }

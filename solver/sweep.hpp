@@ -93,6 +93,8 @@ struct SweepPointResult {
   std::string message;             ///< why not ok
   double take_off_velocity_m_s = 0.0, take_off_rpm = 0.0, take_off_fly_height_m = 0.0;
   double max_te_fly_height_startup_m = -1.0;  ///< dynamic runs only; < 0: not computed
+  /// Dynamic runs: the least TE fly height before take-off and the disk speed there; < 0: none.
+  double min_te_fly_height_m = -1.0, min_te_fly_height_speed_m_s = -1.0;
   double wall_time_s = 0.0;
   nlohmann::json history;  ///< dynamic runs: {time_s, rpm, te_fly_height_nm, pitch_urad}; null
 };

@@ -5,7 +5,7 @@
 # mpi:  the same sweep under `mpiexec -n 2` writes the same table as the serial run.
 # Tables are compared without the wall_time_s column (the only one that may differ).
 set(_args sweep ${CASE} --set crown_nm=0,20 --nx 25 --ny 17 --steps 4 --max-speed 4 --no-plots --fresh)
-set(_header "crown_nm,take_off_velocity_m_s,take_off_fly_height_nm,status,wall_time_s,take_off_rpm,max_te_fly_height_startup_nm,point")
+set(_header "crown_nm,take_off_velocity_m_s,take_off_fly_height_nm,status,wall_time_s,take_off_rpm,max_te_fly_height_startup_nm,min_te_fly_height_nm,min_te_fly_height_speed_m_s,point")
 
 # run_sweep(DIR [PREFIX launcher...] [EXTRA sweep options...])
 function(run_sweep dir)

@@ -446,9 +446,16 @@ void dynamic_point_agrees_with_the_quasi_static_one() {
   EXPECT_LT(b.max_te_fly_height_startup_m * 1e9, hmax * 1.05);
   // and it survives the result JSON (what worker processes and MPI ranks send)
   const SweepPointResult back = point_result_from_json(point_result_json(b));
-  EXPECT_EQ(back.max_te_fly_height_startup_m, b.max_te_fly_height_startup_m);
+  EXPECT_DOUBLE_EQ(back.max_te_fly_height_startup_m, b.max_te_fly_height_startup_m);
   EXPECT_EQ(back.take_off_velocity_m_s, b.take_off_velocity_m_s);
   EXPECT_EQ(back.history, b.history);
+  EXPECT_DOUBLE_EQ(back.min_te_fly_height_m, b.min_te_fly_height_m);  // stored in nm: a rounding
+  // the least TE fly height before take-off (the paper's 5.1 nm dip at 0.44 m/s) lies below the
+  // start-up maximum and at a speed below the TOV
+  EXPECT_GT(b.min_te_fly_height_m, 0.0);
+  EXPECT_LT(b.min_te_fly_height_m, b.max_te_fly_height_startup_m);
+  EXPECT_GE(b.min_te_fly_height_speed_m_s, 0.0);
+  EXPECT_LE(b.min_te_fly_height_speed_m_s, b.take_off_velocity_m_s);
 }
 
 TEST(Sweep, RangesAreInclusiveAndRoundingFree) { ranges_are_inclusive_and_rounding_free(); }
