@@ -196,6 +196,9 @@ class TakeoffRun {
   double spacing_error(const Eigen::VectorXd& e_eta) const;
   bool converged(const Eigen::VectorXd& d_eta, const Eigen::VectorXd& eta) const;
   TransientHistory history_for(double dt) const;
+  /// Spacing at the read/write element (poi[0]; the minimum spacing without POIs) and the
+  /// minimum spacing (CML's rule) at attitude a.
+  double rw_spacing(const AttitudeSolver& s, const Attitude& a, double* min_spacing_m) const;
   HistoryRow make_row(const Attitude& a, const AttitudeLoads& l, double t, double rpm, double dt,
                       int iters, int phase) const;
   void accept(const HistoryRow& row);
@@ -529,6 +532,14 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
   return false;
 }
 
+double TakeoffRun::rw_spacing(const AttitudeSolver& s, const Attitude& a, double* min_spacing_m) const {
+  double ms = 0.0, mx = 0.0, my = 0.0;
+  s.min_spacing(a, ms, mx, my);
+  if (min_spacing_m) *min_spacing_m = ms;
+  const auto& poi = c_.slider.poi;
+  return poi.empty() ? ms : s.spacing_at(a, poi[0].x_m, poi[0].y_m);
+}
+
 HistoryRow TakeoffRun::make_row(const Attitude& a, const AttitudeLoads& l, double t, double rpm,
                                 double dt, int iters, int phase) const {
   HistoryRow r;
@@ -536,11 +547,7 @@ HistoryRow TakeoffRun::make_row(const Attitude& a, const AttitudeLoads& l, doubl
   r.disk_rpm = rpm;
   r.disk_speed_m_s = disk_speed(rpm);
   r.te_fly_height_m = a.fly_height_m;
-  const auto& poi = c_.slider.poi;
-  double ms = 0.0, mx = 0.0, my = 0.0;
-  solver_.min_spacing(a, ms, mx, my);
-  r.min_fly_height_m = ms;
-  r.rw_fly_height_m = poi.empty() ? ms : solver_.spacing_at(a, poi[0].x_m, poi[0].y_m);
+  r.rw_fly_height_m = rw_spacing(solver_, a, &r.min_fly_height_m);
   r.pitch_rad = a.pitch_rad;
   r.roll_rad = a.roll_rad;
   r.air_force_N = l.air.force_N;
@@ -601,10 +608,7 @@ void TakeoffRun::maybe_snapshot(double t, double rpm, const Attitude& a, const A
   fr.disk_rpm = rpm;
   fr.disk_speed_m_per_s = disk_speed(rpm);
   fr.fly_height_te_m = a.fly_height_m;
-  const auto& poi = c_.slider.poi;
-  double ms = 0.0, mx = 0.0, my = 0.0;
-  s.min_spacing(a, ms, mx, my);
-  fr.fly_height_rw_m = poi.empty() ? ms : s.spacing_at(a, poi[0].x_m, poi[0].y_m);
+  fr.fly_height_rw_m = rw_spacing(s, a, nullptr);
   fr.pitch_rad = a.pitch_rad;
   fr.roll_rad = a.roll_rad;
   fr.contact_force_N = l.contact.force_N;
