@@ -736,7 +736,7 @@ void TakeoffRun::report_progress(bool force) {
   std::snprintf(b, sizeof b,
                 "t %.4f ms  disk %.3f m/s  TE %.2f nm  pitch %.1f urad  contact %.3g of preload  "
                 "dt %.2g s  steps %ld",
-                t_ * 1e3, r.disk_speed_m_s, r.te_fly_height_m / kNm, r.pitch_rad / kUrad,
+                r.time_s * 1e3, r.disk_speed_m_s, r.te_fly_height_m / kNm, r.pitch_rad / kUrad,
                 r.contact_force_N / preload_, dt_, steps_);
   opt_.progress(frac, b);
 }
