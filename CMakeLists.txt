@@ -49,7 +49,7 @@ add_subdirectory(solver)
 # Kokkos they are compiled by the host compiler through nvcc_wrapper --host-only, since some
 # Debian headers (toml++) do not compile under nvcc.
 set(LIFTOFF_HOST_ONLY_SOURCES
-  error.cpp air.cpp case_io.cpp case_toml.cpp case_validate.cpp cml_reader.cpp suspension.cpp
+  error.cpp air.cpp case_io.cpp case_toml.cpp case_validate.cpp cml_reader.cpp suspension.cpp file_io.cpp
   sweep_fields.cpp)
 list(TRANSFORM LIFTOFF_HOST_ONLY_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/solver/)
 if("CUDA" IN_LIST Kokkos_DEVICES AND CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")

@@ -1,6 +1,7 @@
 # solver/: the numerics and the host side. Keep the list explicit (one line per file).
 target_sources(liftoff PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/error.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/file_io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/air.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/case_io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/case_toml.cpp

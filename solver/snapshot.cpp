@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "solver/error.hpp"
+#include "solver/file_io.hpp"
 
 namespace liftoff {
 
@@ -22,13 +23,6 @@ constexpr std::uint32_t kFieldCount = 3;
 constexpr std::size_t kHeaderBytes = 32;
 constexpr int kMaxSide = 1 << 16;
 constexpr std::uint64_t kMaxValues = std::uint64_t(1) << 28;
-
-// 64-bit FNV-1a: cheap, and any flipped byte changes it.
-std::uint64_t fnv1a(const unsigned char* p, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (std::size_t k = 0; k < n; ++k) h = (h ^ p[k]) * 0x100000001b3ull;
-  return h;
-}
 
 // Explicit little-endian encoding, whatever the host's byte order.
 void put_u32(std::vector<unsigned char>& b, std::uint32_t v) {
@@ -220,13 +214,7 @@ void write_snapshot_index(const std::string& run_dir, const SnapshotIndex& idx) 
     frames.push_back(std::move(e));
   }
   j["frames"] = std::move(frames);
-  const fs::path final_path = fs::path(run_dir) / kSnapshotIndexName;
-  const fs::path tmp = fs::path(run_dir) / (std::string(kSnapshotIndexName) + ".tmp");
-  const std::string text = j.dump(1) + "\n";
-  write_bytes(tmp.string(), std::vector<unsigned char>(text.begin(), text.end()));
-  std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec) throw Error("cannot rename '" + tmp.string() + "' to '" + final_path.string() + "': " + ec.message());
+  write_file_atomic((fs::path(run_dir) / kSnapshotIndexName).string(), j.dump(1) + "\n");
 }
 
 SnapshotIndex read_snapshot_index(const std::string& run_dir) {

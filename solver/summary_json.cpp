@@ -2,10 +2,9 @@
 #include "solver/summary_json.hpp"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "solver/error.hpp"
+#include "solver/file_io.hpp"
 
 namespace liftoff {
 
@@ -61,18 +60,7 @@ nlohmann::json equilibria_json(const std::vector<EquilibriumResult>& rs,
 }
 
 void write_json_file(const nlohmann::json& j, const std::string& path) {
-  // through a temporary file and a rename: a reader (or a killed run) never sees half a file
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw Error("cannot write the JSON summary '" + path + "'");
-    f << j.dump(2) << "\n";
-    f.flush();
-    if (!f) throw Error("error writing the JSON summary '" + path + "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("cannot rename '" + tmp + "' to the JSON summary '" + path + "': " + ec.message());
+  write_file_atomic(path, j.dump(2) + "\n");
 }
 
 }  // namespace liftoff

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "solver/case.hpp"
+#include "solver/file_io.hpp"  // write_file_atomic, fnv1a
 
 namespace liftoff {
 
@@ -182,7 +183,5 @@ class Xoshiro256 {
 
 /// FNV-1a 64-bit hash as 16 hex digits.
 std::string fnv1a_hex(const std::string& text);
-/// Writes text to path through path.tmp + rename; throws Error naming the path.
-void write_file_atomic(const std::string& path, const std::string& text);
 
 }  // namespace liftoff

@@ -16,6 +16,7 @@
 #include "kernels/reynolds_stencil.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
+#include "solver/file_io.hpp"
 #include "solver/newmark.hpp"
 #include "solver/snapshot.hpp"
 #include "solver/suspension.hpp"
@@ -89,26 +90,6 @@ std::string history_csv_row(const HistoryRow& r) {
 namespace {
 
 constexpr double kNm = 1e-9, kUrad = 1e-6;
-
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error("cannot write '" + tmp.string() + "'");
-    f << text;
-    f.flush();
-    if (!f) throw Error("cannot write '" + tmp.string() + "' (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw Error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
-}
-
-std::uint64_t fnv1a(const void* data, size_t n, std::uint64_t h = 1469598103934665603ull) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (size_t k = 0; k < n; ++k) h = (h ^ p[k]) * 1099511628211ull;
-  return h;
-}
 
 /// Binary checkpoint stream (little-endian hosts; the file records the byte order check).
 class Blob {
@@ -213,6 +194,9 @@ class TakeoffRun {
   void read_checkpoint();
   void write_history();
   void report_progress(bool force);
+  bool snapshots_on() const {
+    return !dir_.empty() && opt_.write_snapshots && dyn_.snapshot_interval_s > 0.0;
+  }
   double disk_speed(double rpm) const { return 2.0 * M_PI * op_.radius_m * rpm / 60.0; }
   double rpm_at(double t) const { return spinup_rpm(c_.disk.spinup, t - dyn_.start_time_s); }
   Eigen::Vector3d q_of(const Eigen::VectorXd& eta) const { return st_.q0 + st_.G * eta; }
@@ -319,8 +303,8 @@ void TakeoffRun::rest_equilibrium() {
     if (!eq.converged)
       throw Error("no contact equilibrium at rest for '" + c_.source_file + "': " + eq.message);
   }
-  const Eigen::Vector3d q0 = attitude_to_q(eq.attitude, L_, W_, slider_inertia(c_.slider).cg_x_m,
-                                           slider_inertia(c_.slider).cg_y_m);
+  const SliderInertia in = slider_inertia(c_.slider);
+  const Eigen::Vector3d q0 = attitude_to_q(eq.attitude, L_, W_, in.cg_x_m, in.cg_y_m);
   st_ = build_structure(c_, q0);
   n_ = st_.n;
   s_.x = Eigen::VectorXd::Zero(n_);
@@ -746,7 +730,7 @@ void TakeoffRun::write_history() {
   std::string text = history_csv_header() + "\n";
   text.reserve(rows_.size() * 260);
   for (const HistoryRow& r : rows_) text += history_csv_row(r) + "\n";
-  write_text_atomically(dir_ / "takeoff_history.csv", text);
+  write_file_atomic((dir_ / "takeoff_history.csv").string(), text);
 }
 
 void TakeoffRun::write_checkpoint() {
@@ -790,17 +774,14 @@ void TakeoffRun::write_checkpoint() {
   b.put(static_cast<std::int64_t>(snaps_ ? snaps_->index().frames.size() : 0));
   const std::uint64_t sum = fnv1a(b.bytes.data(), b.bytes.size());
   b.put(static_cast<std::int64_t>(sum));
-  write_text_atomically(dir_ / "checkpoint.bin", std::string(b.bytes.begin(), b.bytes.end()));
+  write_file_atomic((dir_ / "checkpoint.bin").string(), std::string(b.bytes.begin(), b.bytes.end()));
   write_history();
 }
 
 void TakeoffRun::read_checkpoint() {
   const fs::path path = dir_ / "checkpoint.bin";
   std::ifstream f(path, std::ios::binary);
-  if (!f)
-    throw InputError(path.string(), 0, "checkpoint",
-                     "--resume: no checkpoint in the run directory (was the run started with "
-                     "checkpoints on: dynamics.checkpoint_every > 0?)");
+  if (!f) throw InputError(path.string(), 0, "checkpoint", "cannot read the checkpoint");  // run() checked it exists
   std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   Reader r(bytes, path.string());
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kCheckpointMagic, 8) != 0) r.bad("not a liftoff checkpoint");
@@ -853,13 +834,13 @@ void TakeoffRun::read_checkpoint() {
   rows_.clear();
   for (std::int64_t k = 0; k < nrows; ++k) rows_.push_back(get_row());
   const std::int64_t nframes = r.i();
-  if (snaps_) {
+  if (snapshots_on()) {  // the frames up to the checkpoint; later ones are written again
     SnapshotIndex idx = read_snapshot_index(dir_.string());
     if (static_cast<std::int64_t>(idx.frames.size()) < nframes) r.bad("fewer snapshots than the checkpoint says");
     idx.frames.resize(static_cast<size_t>(nframes));
     snaps_ = std::make_unique<SnapshotWriter>(dir_.string(), idx);
   }
-  // the attitude and loads of level n (for the next snapshot and the warm start)
+  // the attitude of level n (the quasi-static continuation starts from it) and the warm start
   last_att_ = attitude_of(s_.x);
   solver_.set_disk_rpm(rpm_at(t_));
   solver_.set_pressure(P_n_);
@@ -881,16 +862,15 @@ TakeoffRunResult TakeoffRun::run() {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw Error("cannot create the run directory '" + dir_.string() + "': " + ec.message());
-    if (opt_.write_snapshots && dyn_.snapshot_interval_s > 0.0) {
-      write_text_atomically(dir_ / "case.toml", write_case_toml(c_));
+    if (snapshots_on() && !opt_.resume) {  // a resumed run re-opens its index in read_checkpoint
+      write_file_atomic((dir_ / "case.toml").string(), write_case_toml(c_));
       SnapshotIndex idx;
       idx.case_name = c_.name;
       idx.case_file = "case.toml";
       idx.ambient_pressure_Pa = c_.air.ambient_pressure_Pa;
       idx.length_m = L_;
       idx.width_m = W_;
-      if (!opt_.resume) snaps_ = std::make_unique<SnapshotWriter>(dir_.string(), idx);
-      else snaps_ = std::make_unique<SnapshotWriter>(dir_.string(), read_snapshot_index(dir_.string()));
+      snaps_ = std::make_unique<SnapshotWriter>(dir_.string(), idx);
     }
   }
   if (opt_.resume) {
