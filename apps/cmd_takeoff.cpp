@@ -92,8 +92,7 @@ void plots(const TakeoffRunResult& r, double preload, const std::string& dir) {
     fc.y.push_back(h.contact_force_N / preload);
     fa.y.push_back(h.air_force_N / preload);
   }
-  auto panels = [&](const std::vector<double>& x, const std::string& xl, bool log_x_range) {
-    (void)log_x_range;
+  auto panels = [&](const std::vector<double>& x, const std::string& xl) {
     std::vector<PlotPanel> p(3);
     for (Series* s : {&te, &rw, &mn, &pitch, &roll, &fc, &fa}) s->x = x;
     p[0].title = "fly height";
@@ -123,10 +122,9 @@ void plots(const TakeoffRunResult& r, double preload, const std::string& dir) {
   else
     std::snprintf(cap, sizeof cap, "no take-off (%s)", r.mode.c_str());
   o.caption = cap;
-  write_plot_png(dir + "/takeoff_vs_time.png", panels(t_ms, "time (ms)", false), o);
-  write_plot_png(dir + "/takeoff_vs_speed.png", panels(v, "disk speed (m/s)", false), o);
+  write_plot_png(dir + "/takeoff_vs_time.png", panels(t_ms, "time (ms)"), o);
+  write_plot_png(dir + "/takeoff_vs_speed.png", panels(v, "disk speed (m/s)"), o);
   // the start-up alone (the paper's Figs 3 and 4): up to the end of the dynamic phase
-  std::vector<double> ts;
   size_t n = 0;
   for (const HistoryRow& h : r.history)
     if (h.phase == 0) ++n;
