@@ -5,9 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "solver/case_internal.hpp"
 #include "solver/error.hpp"
 
 namespace liftoff {
@@ -39,11 +38,7 @@ double modal_number(const std::string& path, const toml::table& t, const std::st
 }  // namespace
 
 std::vector<SuspensionMode> read_modal_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the modal suspension file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = detail::read_text_file(path);
   toml::table root;
   try {
     root = toml::parse(std::string_view(text), std::string_view(path));
@@ -166,13 +161,11 @@ StructureModel build_structure(const Case& c, const Eigen::Vector3d& q0) {
     throw InputError(c.source_file, 0, "suspension.use_stiffness",
                      "a modal suspension carries its own stiffness: use the static torques "
                      "(use_stiffness = false) with modal_file");
-  std::filesystem::path p(u.modal_file);
-  if (p.is_relative() && !c.source_file.empty())
-    p = std::filesystem::path(c.source_file).parent_path() / p;
+  const std::string p = detail::path_beside(c.source_file, u.modal_file);
   if (!std::filesystem::exists(p))
     throw InputError(c.source_file, 0, "suspension.modal_file",
-                     "the modal suspension file '" + p.string() + "' does not exist");
-  s.modes = read_modal_file(p.string());
+                     "the modal suspension file '" + p + "' does not exist");
+  s.modes = read_modal_file(p);
   s.modal = true;
   s.n = static_cast<int>(s.modes.size());
   s.M = Eigen::MatrixXd::Zero(s.n, s.n);
@@ -197,7 +190,7 @@ StructureModel build_structure(const Case& c, const Eigen::Vector3d& q0) {
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Gs);
   svd.setThreshold(1e-9);
   if (zero_row || svd.rank() < 3)
-    throw InputError(p.string(), 0, "mode[*].participation",
+    throw InputError(p, 0, "mode[*].participation",
                      "the modes' participations do not span (vertical, pitch, roll): the slider "
                      "needs at least three independent modes");
   fq[1] += u.pitch_torque_Nm;  // the static torques act on the slider as in the static solver
