@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "solver/case.hpp"
 
@@ -69,6 +70,9 @@ std::string latin1_to_utf8(std::string_view s);
 
 /// Resolves `rel` against the folder of `base_file` (absolute `rel` stays as is).
 std::string path_beside(const std::string& base_file, const std::string& rel);
+
+/// The lines of text (split at \n, a trailing \r dropped; a final line without \n included).
+std::vector<std::string> split_lines(const std::string& text);
 
 /// Reads a whole file; InputError(path, 0, "", "cannot read ...") when it cannot.
 std::string read_text_file(const std::string& path);

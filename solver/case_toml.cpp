@@ -647,6 +647,10 @@ void read_cml_section(Section& s, CmlRunControl& m) {
   s.finish();
 }
 
+}  // namespace
+
+namespace detail {
+
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
   std::string cur;
@@ -663,11 +667,11 @@ std::vector<std::string> split_lines(const std::string& text) {
   return lines;
 }
 
-}  // namespace
+}  // namespace detail
 
 Case parse_case_toml(const std::string& text, const std::string& file_label) {
   FieldOrigins origins;
-  Doc doc{file_label, split_lines(text), &origins};
+  Doc doc{file_label, detail::split_lines(text), &origins};
   toml::table root;
   try {
     root = toml::parse(std::string_view(text), std::string_view(file_label));

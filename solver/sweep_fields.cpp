@@ -2,6 +2,7 @@
 // does not compile under nvcc): it includes no Kokkos header.
 #include <toml++/toml.h>
 
+#include "solver/case_internal.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
 #include "solver/sweep.hpp"
@@ -16,21 +17,6 @@ using detail::trim;
 // ------------------------------------------------------------------ case fields
 
 namespace {
-
-std::vector<std::string> text_lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::string cur;
-  for (char ch : text) {
-    if (ch == '\n') {
-      lines.push_back(cur);
-      cur.clear();
-    } else {
-      cur += ch;
-    }
-  }
-  lines.push_back(cur);
-  return lines;
-}
 
 /// "slider.rail[2].depth_um" (1-based, as the reader's messages count) -> toml++ path
 /// "slider.rail[1].depth_um"; the parent path and the last key.
@@ -84,7 +70,7 @@ Case set_case_fields(const Case& base, const std::vector<std::string>& paths,
                      const std::vector<std::string>& values, const std::vector<std::string>& labels) {
   LIFTOFF_REQUIRE(paths.size() == values.size() && labels.size() == values.size(), "one value per path");
   if (paths.empty()) return base;
-  std::vector<std::string> lines = text_lines(write_case_toml(base));
+  std::vector<std::string> lines = detail::split_lines(write_case_toml(base));
   std::string label_all;
   for (size_t k = 0; k < paths.size(); ++k) label_all += (k ? ", " : "") + labels[k] + "=" + values[k];
   for (size_t k = 0; k < paths.size(); ++k) {
