@@ -59,6 +59,53 @@ nlohmann::json equilibria_json(const std::vector<EquilibriumResult>& rs,
   return a;
 }
 
+namespace {
+
+nlohmann::json row_json(const HistoryRow& r) {
+  return {{"time_s", r.time_s},
+          {"disk_speed_m_s", r.disk_speed_m_s},
+          {"te_fly_height_nm", r.te_fly_height_m * 1e9},
+          {"rw_fly_height_nm", r.rw_fly_height_m * 1e9},
+          {"min_fly_height_nm", r.min_fly_height_m * 1e9},
+          {"pitch_urad", r.pitch_rad * 1e6},
+          {"roll_urad", r.roll_rad * 1e6},
+          {"contact_force_N", r.contact_force_N}};
+}
+
+}  // namespace
+
+nlohmann::json takeoff_json(const TakeoffRunResult& r, const Case& c) {
+  nlohmann::json j;
+  auto num_or_null = [&](bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(); };
+  j["case"] = c.name;
+  j["mode"] = r.mode;
+  j["take_off_found"] = r.found;
+  j["completed"] = r.completed;
+  if (!r.message.empty()) j["message"] = r.message;
+  j["take_off_velocity_m_s"] = num_or_null(r.found, r.take_off_velocity_m_s);
+  j["take_off_rpm"] = num_or_null(r.found, r.take_off_rpm);
+  j["take_off_time_s"] = num_or_null(r.found, r.take_off_time_s);
+  j["take_off_fly_height_nm"] = num_or_null(r.found, r.take_off_fly_height_m * 1e9);
+  j["max_te_fly_height_startup_nm"] = r.max_te_fly_height_startup_m * 1e9;
+  j["max_te_fly_height_startup_time_s"] = r.max_te_fly_height_startup_time_s;
+  j["min_te_fly_height_nm"] = r.min_te_fly_height_m * 1e9;
+  j["min_te_fly_height_speed_m_s"] = r.min_te_fly_height_speed_m_s;
+  j["min_te_fly_height_time_s"] = r.min_te_fly_height_time_s;
+  j["at_rest"] = row_json(r.at_rest);
+  j["dynamic_end_time_s"] = r.dynamic_end_time_s;
+  j["steps"] = r.steps;
+  j["rejected_steps"] = r.rejected_steps;
+  j["mean_coupling_iterations"] = r.mean_coupling_iterations;
+  j["jacobian_updates"] = r.jacobian_updates;
+  j["reynolds_solves"] = r.reynolds_solves;
+  j["snapshots"] = r.snapshots;
+  j["resumed"] = r.resumed;
+  j["grid"] = {c.numerics.grid.nx, c.numerics.grid.ny};
+  j["dynamic_wall_time_s"] = r.dynamic_wall_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  return j;
+}
+
 void write_json_file(const nlohmann::json& j, const std::string& path) {
   write_file_atomic(path, j.dump(2) + "\n");
 }

@@ -1,12 +1,13 @@
 #pragma once
-// JSON summaries of `liftoff fly` and `liftoff tov` (docs/json-summary.md: the schema is an
-// interface other tools rely on). nlohmann-json; units are in every key.
+// JSON summaries of `liftoff fly`, `liftoff tov` and `liftoff takeoff` (docs/json-summary.md:
+// the schema is an interface other tools rely on). nlohmann-json; units are in every key.
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "solver/attitude.hpp"
+#include "solver/takeoff.hpp"
 
 namespace liftoff {
 
@@ -19,6 +20,9 @@ nlohmann::json equilibrium_json(const EquilibriumResult& r, const std::vector<st
 /// One object for one result, a list for several.
 nlohmann::json equilibria_json(const std::vector<EquilibriumResult>& rs,
                                const std::vector<std::string>& poi_names);
+
+/// The summary of `liftoff takeoff` (docs/json-summary.md, "liftoff takeoff").
+nlohmann::json takeoff_json(const TakeoffRunResult& r, const Case& c);
 
 /// Writes j (indented) to path through a temporary file and a rename; throws liftoff::Error
 /// naming the path if it cannot.
