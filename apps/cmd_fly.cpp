@@ -14,6 +14,7 @@
 #include "kernels/types.hpp"
 #include "render/colormap.hpp"
 #include "render/png.hpp"
+#include "solver/adapt.hpp"
 #include "solver/attitude.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
@@ -27,6 +28,7 @@ namespace {
 struct FlyOptions {
   std::string input, output_dir, json;
   int nx = 0, ny = 0;
+  std::string adapt;
   bool no_fields = false, verbose = false;
 };
 
@@ -71,40 +73,33 @@ Command add_fly(CLI::App& app) {
   sub->add_option("--json", opt->json, "JSON summary file (default: DIR/summary.json)");
   sub->add_option("--nx", opt->nx, "grid nodes along x (uniform grid; default: the case's grid)");
   sub->add_option("--ny", opt->ny, "grid nodes along y");
+  sub->add_option("--adapt", opt->adapt,
+                  "pressure-adapted grid: none, first (first operating point) or every (default: the "
+                  "case's numerics.grid.adapt, CML's iadpt)")
+      ->check(CLI::IsMember({"none", "first", "every"}));
   sub->add_flag("--no-fields", opt->no_fields, "write no VTK/PNG fields");
   sub->add_flag("-v,--verbose", opt->verbose, "print the Newton log");
   Runner run = [opt]() -> int {
     Case c = load_case(opt->input);
     override_grid(c, opt->nx, opt->ny);
+    if (!opt->adapt.empty()) c.numerics.grid.adapt = opt->adapt == "none" ? 0 : opt->adapt == "first" ? 1 : 2;
     const std::string dir = opt->output_dir.empty() ? c.outputs.directory : opt->output_dir;
     std::filesystem::create_directories(dir);
     const std::string json = opt->json.empty() ? dir + "/summary.json" : opt->json;
     std::vector<std::string> poi_names;
     for (const auto& p : c.slider.poi) poi_names.push_back(p.name);
 
-    if (c.numerics.grid.adapt != 0)
-      std::printf("note: the case asks for a pressure-adapted grid (iadpt = %d); liftoff does not adapt "
-                  "grids yet and uses the case's %s grid\n",
-                  c.numerics.grid.adapt,
-                  c.numerics.grid.x_sections.empty() && c.numerics.grid.y_sections.empty() ? "uniform" : "graded");
-    const std::vector<OperatingPoint> ops = operating_points(c);
     std::vector<EquilibriumResult> results;
     AttitudeSolver solver;
     AttitudeOptions ao;
     ao.compute_stiffness = c.numerics.compute_stiffness;
     if (opt->verbose) ao.log = [](const std::string& s) { std::cout << "  " << s << "\n"; };
-    Attitude start = c.initial;
     bool all = true;
-    for (size_t k = 0; k < ops.size(); ++k) {
-      if (k == 0)
-        solver.setup(c, ops[k], ao);
-      else
-        solver.set_operating_point(ops[k]);
-      std::printf("operating point %zu: radius %.3f mm, skew %.3f deg, %.0f rpm (grid %d x %d)\n", k + 1,
-                  ops[k].radius_m * 1e3, ops[k].skew_rad * 180.0 / M_PI, ops[k].rpm, solver.grid().nx(),
-                  solver.grid().ny());
-      EquilibriumResult r = solver.solve(start);
-      if (r.converged) start = r.attitude;  // continuation to the next point
+    auto report = [&](size_t k, const EquilibriumResult& r, const AttitudeSolver& s) {
+      const OperatingPoint& op = r.op;
+      std::printf("operating point %zu: radius %.3f mm, skew %.3f deg, %.0f rpm (grid %d x %d%s)\n", k + 1,
+                  op.radius_m * 1e3, op.skew_rad * 180.0 / M_PI, op.rpm, s.grid().nx(), s.grid().ny(),
+                  r.grid_adaptations > 0 ? ", adapted to the pressure" : "");
       all = all && r.converged;
       std::printf("  %s after %d iterations, %d Reynolds solves, %.2f s\n",
                   r.converged ? "converged" : "NOT CONVERGED", r.iterations, r.reynolds_solves, r.wall_time_s);
@@ -123,9 +118,9 @@ Command add_fly(CLI::App& app) {
         std::printf("  stiffness, CML convention (g, uN m, uN m per nm, urad, urad):\n");
         for (int i = 0; i < 3; ++i) std::printf("    %12.5g %12.5g %12.5g\n", kc[i][0], kc[i][1], kc[i][2]);
       }
-      if (!opt->no_fields) write_fields(solver, dir, static_cast<int>(k + 1), c.air.ambient_pressure_Pa);
-      results.push_back(std::move(r));
-    }
+      if (!opt->no_fields) write_fields(s, dir, static_cast<int>(k + 1), c.air.ambient_pressure_Pa);
+    };
+    results = fly_operating_points(c, solver, ao, report);
     write_json_file(equilibria_json(results, poi_names), json);
     std::printf("wrote %s\n", json.c_str());
     if (!all) {

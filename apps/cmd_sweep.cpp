@@ -514,6 +514,7 @@ Command add_sweep(CLI::App& app) {
     if (o.steps < 2) throw InputError("(command line)", 0, "--steps", "must be at least 2");
     Case base = load_case(o.input);
     override_grid(base, o.nx, o.ny);
+    note_grid_not_adapted(base, "sweep");
     if (o.startup_ms < 0.0)
       throw InputError("(command line)", 0, "--startup-ms", "must be > 0, got " + std::to_string(o.startup_ms));
     if (o.startup_ms > 0.0) base.dynamics.startup_duration_s = o.startup_ms * 1e-3;

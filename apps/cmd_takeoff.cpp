@@ -160,6 +160,7 @@ Command add_takeoff(CLI::App& app) {
   Runner run = [opt]() -> int {
     Case c = load_case(opt->input);
     override_grid(c, opt->nx, opt->ny);
+    note_grid_not_adapted(c, "takeoff");
     const std::string cl = "(command line)";
     if (!opt->mode.empty()) c.dynamics.mode = opt->mode == "dynamic" ? Dynamics::Mode::Dynamic : Dynamics::Mode::Hybrid;
     if (opt->startup_ms != 0.0) {

@@ -83,6 +83,7 @@ Command add_tov(CLI::App& app) {
   Runner run = [opt]() -> int {
     Case c = load_case(opt->input);
     override_grid(c, opt->nx, opt->ny);
+    note_grid_not_adapted(c, "tov");
     if (!(opt->criterion > 0.0 && opt->criterion < 1.0))
       throw InputError("(command line)", 0, "--criterion", "must lie in (0, 1), got " + std::to_string(opt->criterion));
     if (opt->steps < 2) throw InputError("(command line)", 0, "--steps", "must be at least 2");

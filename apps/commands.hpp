@@ -1,5 +1,6 @@
 #pragma once
 // Each subcommand registers itself on the top-level CLI11 app and returns a runner.
+#include <cstdio>
 #include <CLI/CLI.hpp>
 #include <string>
 
@@ -24,6 +25,15 @@ inline void override_grid(Case& c, int nx, int ny) {
   if (nx > 0 && nx != spec.nx) spec.nx = nx, spec.x_sections.clear();
   if (ny > 0 && ny != spec.ny) spec.ny = ny, spec.y_sections.clear();
   check_grid_memory(c.source_file, spec.nx, spec.ny);
+}
+
+/// tov, takeoff and sweep run on the case's grid: say so when the case asks for adaptation.
+inline void note_grid_not_adapted(const Case& c, const char* command) {
+  if (c.numerics.grid.adapt != 0)
+    std::printf("note: numerics.grid.adapt (CML's iadpt) is honoured by liftoff fly only; liftoff %s runs "
+                "on the case's %s grid, since the pressure it would adapt to changes with the disk speed\n",
+                command,
+                c.numerics.grid.x_sections.empty() && c.numerics.grid.y_sections.empty() ? "uniform" : "graded");
 }
 
 // add_*: one per subcommand file in apps/ (apps/cmd_NAME.cpp defines add_NAME).

@@ -21,6 +21,7 @@ target_sources(liftoff PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/vtk.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/attitude.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/adapt.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/summary_json.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/takeoff_qs.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/suspension.cpp

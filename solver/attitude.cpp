@@ -326,6 +326,11 @@ void AttitudeSolver::set_reynolds_tolerance(double tolerance, bool quadratic_sto
 }
 
 void AttitudeSolver::set_pressure(ConstView2D P) { Kokkos::deep_copy(impl_->P, P); }
+
+void AttitudeSolver::set_warm_start(ConstView2D P) {
+  Kokkos::deep_copy(impl_->P, P);
+  Kokkos::deep_copy(impl_->P_base, P);
+}
 long AttitudeSolver::reynolds_solve_count() const { return impl_->solves; }
 long AttitudeSolver::reynolds_iteration_count() const { return impl_->reynolds_iterations; }
 

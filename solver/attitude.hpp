@@ -78,6 +78,7 @@ struct EquilibriumResult {
   std::array<std::array<double, 3>, 3> stiffness_cml{};
   int iterations = 0;       ///< Newton iterations
   int reynolds_solves = 0;  ///< full Reynolds solves, stiffness included
+  int grid_adaptations = 0; ///< pressure adaptations of the grid for this point (solver/adapt.hpp)
   double wall_time_s = 0.0;
   std::vector<std::string> log;
 };
@@ -129,6 +130,8 @@ class AttitudeSolver {
   void set_reynolds_tolerance(double tolerance, bool quadratic_stop = false);
   /// Sets the current pressure (the warm start of the next solve); P is (nx, ny), p / p_a.
   void set_pressure(ConstView2D P);
+  /// Sets the pressure that the next solve() starts from (P is (nx, ny), p / p_a).
+  void set_warm_start(ConstView2D P);
   /// Reynolds solves and their nonlinear iterations so far (all evaluations).
   long reynolds_solve_count() const;
   long reynolds_iteration_count() const;

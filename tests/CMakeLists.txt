@@ -150,6 +150,8 @@ liftoff_add_cli_test(cli_convert_malformed_message
   PASS_REGEX "input error: .*malformed-cml/rail\\.dat:14: field 'rail 2 vertex 3 y': not a number: 'abc'")
 # Static attitude (solver/attitude.cpp, apps/cmd_fly.cpp): taper-flat slider on coarse grids.
 liftoff_add_test(test_attitude SOURCES solver/test_attitude.cpp)
+# Pressure-adapted grids (solver/adapt.cpp): equidistribution rules, interpolation, multigrid on the adapted pico grid.
+liftoff_add_test(test_adapt SOURCES solver/test_adapt.cpp)
 liftoff_add_test(test_tov SOURCES solver/test_tov.cpp)
 # Take-off run: Newmark on analytic oscillators, suspension models, spin-up profiles; then the
 # coupled run (settling, resume, the paper's sequence, hybrid vs dynamic) on coarse grids.
@@ -183,6 +185,11 @@ liftoff_add_test(test_pico_cml SOURCES solver/test_pico_cml.cpp LABELS slow TIME
 liftoff_add_cli_test(cli_fly_taper_flat
   ARGS fly ${PROJECT_SOURCE_DIR}/examples/taper-flat.toml --nx 33 --ny 25 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_tf
   PASS_REGEX "converged after [0-9]+ iterations.*nominal fly height [1-9][0-9]\\.[0-9]+ nm.*wrote .*summary\\.json")
+# --adapt every: each operating point of the own taper-flat case on its pressure-adapted grid.
+liftoff_add_cli_test(cli_fly_adapted
+  ARGS fly ${PROJECT_SOURCE_DIR}/examples/own-taper-flat.toml --adapt every --nx 65 --ny 49 --no-fields
+       -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_adapted
+  PASS_REGEX "grid 65 x 49, adapted to the pressure.*converged after.*grid 65 x 49, adapted to the pressure.*converged after")
 liftoff_add_cli_test(cli_fly_cannot_fly
   ARGS fly ${PROJECT_SOURCE_DIR}/tests/data/cannot-fly.toml --nx 33 --ny 25 --no-fields -o ${CMAKE_CURRENT_BINARY_DIR}/cli_fly_cf
   PASS_REGEX "NOT CONVERGED.*reason: the slider cannot fly")
