@@ -1,9 +1,9 @@
 // perf_static: wall time to the converged pico attitude (CML Air's sample, standard air) on
-// uniform grids, against CML Air's measured times for the same run (cml-air-pico.md: 15.6 s
+// uniform grids and on the pressure-adapted grid the run.dat asks for (solver/adapt.hpp), against CML Air's measured times for the same run (cml-air-pico.md: 15.6 s
 // adaptive 193^2 with 39 finest-grid solves, 8.1 s uniform 193^2, one core), and the time of a
 // quasi-static TOV run of the nutcracker-like slider.
-//   perf_static            small sizes (ctest): pico 97^2, nutcracker TOV 65^2
-//   perf_static --full     pico 193^2 and 385^2, nutcracker TOV 257^2
+//   perf_static            small sizes (ctest): pico 97^2 uniform and adapted, nutcracker TOV 65^2
+//   perf_static --full     pico 193^2 uniform and adapted, 385^2 uniform, nutcracker TOV 257^2
 // Figures of merit: Reynolds solves, seconds per solve, node-solves per second.
 #include <Kokkos_Core.hpp>
 #include <chrono>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/adapt.hpp"
 #include "solver/attitude.hpp"
 #include "solver/case_io.hpp"
 #include "solver/takeoff_qs.hpp"
@@ -28,7 +29,7 @@ void uniform(Case& c, int n) {
   c.numerics.grid.y_sections.clear();
 }
 
-void pico(int n) {
+void pico(int n, bool adapted) {
   const std::string run = std::string(LIFTOFF_SHARED_DIR) + "/reference/cml-samples/pico/run.dat";
   if (!std::filesystem::exists(run)) {
     std::printf("pico %d^2: skipped (%s not found)\n", n, run.c_str());
@@ -36,21 +37,21 @@ void pico(int n) {
   }
   Case c = load_case(run);
   uniform(c, n);
+  c.numerics.grid.adapt = adapted ? 1 : 0;
   const auto t0 = std::chrono::steady_clock::now();
   AttitudeSolver s;
-  s.setup(c, operating_points(c).at(0));
-  const double t_setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const EquilibriumResult r = s.solve(c.initial);
+  const EquilibriumResult r = fly_operating_points(c, s, AttitudeOptions{}).at(0);
   Kokkos::fence();
   const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("pico %3d^2: %s, h_te %.4f nm, pitch %.3f urad; %.2f s total (set-up %.2f s), %d Reynolds "
-              "solves (%.3f s each, %.3g node-solves/s), stiffness included\n",
-              n, r.converged ? "converged" : "NOT converged", r.attitude.fly_height_m * 1e9,
-              r.attitude.pitch_rad * 1e6, t, t_setup, r.reynolds_solves, r.wall_time_s / r.reynolds_solves,
-              double(n) * n * r.reynolds_solves / r.wall_time_s);
+  std::printf("pico %3d^2 %s: %s, h_te %.4f nm, pitch %.3f urad; %.2f s total (set-ups included), %d Reynolds "
+              "solves (%.3f s each), stiffness included\n",
+              n, adapted ? "adapted" : "uniform", r.converged ? "converged" : "NOT converged",
+              r.attitude.fly_height_m * 1e9, r.attitude.pitch_rad * 1e6, t, r.reynolds_solves,
+              t / r.reynolds_solves);
   if (n == 193)
-    std::printf("           CML Air, one core: 8.1 s uniform 193^2, 15.6 s adaptive 193^2 -> speed-up %.1fx / %.1fx\n",
-                8.1 / t, 15.6 / t);
+    std::printf("           CML Air, one core: %s -> speed-up %.1fx\n",
+                adapted ? "15.6 s adaptive 193^2 (39 finest-grid solves)" : "8.1 s uniform 193^2",
+                (adapted ? 15.6 : 8.1) / t);
 }
 
 void nutcracker_tov(int n) {
@@ -75,11 +76,13 @@ int main(int argc, char** argv) {
   {
     std::printf("perf_static (%d threads)\n", Kokkos::DefaultExecutionSpace::concurrency());
     if (full) {
-      pico(193);
-      pico(385);
+      pico(193, false);
+      pico(193, true);
+      pico(385, false);
       nutcracker_tov(257);
     } else {
-      pico(97);
+      pico(97, false);
+      pico(97, true);
       nutcracker_tov(65);
     }
   }
