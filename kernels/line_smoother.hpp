@@ -77,19 +77,46 @@ struct StencilLineSystem {
   }
 };
 
+/// Most lines of one colour that one work item of ZebraLineSweep relaxes together.
+constexpr int kMaxLineBlock = 16;
+
 /// One colour of zebra line relaxation. direction 0: x-lines (line index j, length nx),
 /// direction 1: y-lines (line index i, length ny). colour 0: even lines, 1: odd lines.
-/// Launched over the lines of that colour; reduces (max) the 1-based index of a line whose
-/// tridiagonal solve met a zero pivot (the reduction starts below 1: none).
-template <bool Nine>
+/// Work item w relaxes the `block` lines of this colour 2 (w block) + colour, ... (block <=
+/// MaxBlock; launched over zebra_line_blocks(count, block) items, count = lines of the colour).
+/// With block > 1 the Thomas recurrences of those lines advance together, one along-line step
+/// for all of them at a time: when the lines run across the layout's contiguous index (x-lines
+/// under LayoutRight) the lines of a block are 2 doubles apart, so each cache line fetched serves
+/// several lines instead of one. Every line sees exactly the operations of serial_tridiag_solve
+/// in the same order, so the result is bitwise the same for every block width and every split of
+/// the items over threads. Reduces (max) the 1-based index of a line whose tridiagonal solve met
+/// a zero pivot (the reduction starts below 1: none).
+template <bool Nine, int MaxBlock = 1>
 struct ZebraLineSweep {
   StencilFields A;
   View2D x, work;
   int nx = 0, ny = 0, direction = 0, colour = 0;
+  int block = 1;  ///< lines per work item, 1 .. MaxBlock
+  int count = 0;  ///< lines of this colour
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int k, int& bad_line) const {
+  KOKKOS_INLINE_FUNCTION void operator()(const int item, int& bad_line) const {
+    if constexpr (MaxBlock == 1) {
+      solve_line(2 * item + colour, bad_line);
+    } else {
+      const int nlines = direction == 0 ? ny : nx;
+      int k0 = item * block;
+      int k1 = k0 + block < count ? k0 + block : count;  // colour-line indices [k0, k1)
+      // The first and last grid lines lack a neighbour line: solved alone, so that the block
+      // loop needs no per-line tests.
+      if (k1 > k0 && 2 * k0 + colour == 0) solve_line(2 * k0++ + colour, bad_line);
+      if (k1 > k0 && 2 * (k1 - 1) + colour == nlines - 1) solve_line(2 * --k1 + colour, bad_line);
+      if (k1 > k0) solve_block(2 * k0 + colour, k1 - k0, bad_line);
+    }
+  }
+
+  /// One line alone (serial_tridiag_solve on the line's system).
+  KOKKOS_INLINE_FUNCTION void solve_line(const int line, int& bad_line) const {
     const long s0 = static_cast<long>(x.stride(0)), s1 = static_cast<long>(x.stride(1));
-    const int line = 2 * k + colour;
     StencilLineSystem<Nine> sys;
     long base;
     auto ptr = [&](const View2D& v) -> const double* {
@@ -134,7 +161,99 @@ struct ZebraLineSweep {
     const int info = serial_tridiag_solve(sys.n, sys, wl, xl);
     if (info != 0 && line + 1 > bad_line) bad_line = line + 1;
   }
+
+  /// nb (<= MaxBlock) lines line0, line0 + 2, ..., each with both neighbour lines: the
+  /// arithmetic of serial_tridiag_solve and StencilLineSystem, line by line, with the loop over
+  /// the lines innermost. A line whose pivot fails is finished with whatever values result
+  /// (serial_tridiag_solve stops there instead; x is unspecified either way) and reported.
+  KOKKOS_INLINE_FUNCTION void solve_block(const int line0, const int nb, int& bad_line) const {
+    const long s0 = static_cast<long>(x.stride(0)), s1 = static_cast<long>(x.stride(1));
+    const bool xdir = direction == 0;
+    const long s = xdir ? s0 : s1;    // along the lines
+    const long off = xdir ? s1 : s0;  // to the neighbouring lines
+    const long step = 2 * off;        // between the lines of the block
+    const int n = xdir ? nx : ny;
+    const long base = line0 * off;
+    const double* ap = A.aP.data() + base;
+    const double* rhs = A.b.data() + base;
+    const double* alo = (xdir ? A.aW : A.aS).data() + base;
+    const double* ahi = (xdir ? A.aE : A.aN).data() + base;
+    const double* am = (xdir ? A.aS : A.aW).data() + base;   // minus-side line
+    const double* apl = (xdir ? A.aN : A.aE).data() + base;  // plus-side line
+    const double *am_lo = nullptr, *am_hi = nullptr, *ap_lo = nullptr, *ap_hi = nullptr;
+    if constexpr (Nine) {
+      am_lo = A.aSW.data() + base;
+      am_hi = (xdir ? A.aSE : A.aNW).data() + base;
+      ap_lo = (xdir ? A.aNW : A.aSE).data() + base;
+      ap_hi = A.aNE.data() + base;
+    }
+    double* xv = x.data() + base;
+    double* wv = work.data() + base;
+    // d(k) of StencilLineSystem at p (both neighbour lines present)
+    auto d = [&](const long p, const bool lo, const bool hi) -> double {
+      double v = rhs[p];
+      const long qm = p - off, qp = p + off;
+      v += am[p] * xv[qm];
+      if constexpr (Nine) {
+        if (lo) v += am_lo[p] * xv[qm - s];
+        if (hi) v += am_hi[p] * xv[qm + s];
+      }
+      v += apl[p] * xv[qp];
+      if constexpr (Nine) {
+        if (lo) v += ap_lo[p] * xv[qp - s];
+        if (hi) v += ap_hi[p] * xv[qp + s];
+      }
+      return v;
+    };
+    double gam[MaxBlock], xk[MaxBlock];
+    bool ok[MaxBlock];
+    {
+      const bool hi = n > 1;
+      for (int m = 0; m < nb; ++m) {
+        const long p = m * step;
+        const double pivot = ap[p];
+        ok[m] = kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
+        const double inv = 1.0 / pivot;
+        gam[m] = hi ? -ahi[p] * inv : 0.0;
+        xk[m] = d(p, false, hi) * inv;
+        wv[p] = gam[m];
+        xv[p] = xk[m];
+      }
+    }
+    for (int k = 1; k < n; ++k) {
+      const long pk = k * s;
+      const bool hi = k + 1 < n;
+      for (int m = 0; m < nb; ++m) {
+        const long p = pk + m * step;
+        const double ak = -alo[p];
+        const double pivot = ap[p] - ak * gam[m];
+        ok[m] = ok[m] && kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
+        const double inv = 1.0 / pivot;
+        gam[m] = hi ? -ahi[p] * inv : 0.0;
+        xk[m] = (d(p, true, hi) - ak * xk[m]) * inv;
+        wv[p] = gam[m];
+        xv[p] = xk[m];
+      }
+    }
+    for (int k = n - 2; k >= 0; --k) {
+      const long pk = k * s;
+      for (int m = 0; m < nb; ++m) {
+        const long p = pk + m * step;
+        xk[m] = xv[p] - wv[p] * xk[m];
+        xv[p] = xk[m];
+      }
+    }
+    for (int m = 0; m < nb; ++m) {
+      const int line = line0 + 2 * m;
+      if (!ok[m] && line + 1 > bad_line) bad_line = line + 1;
+    }
+  }
 };
+
+/// Work items of a zebra sweep over `count` lines of one colour, `block` lines per item.
+KOKKOS_INLINE_FUNCTION int zebra_line_blocks(int count, int block) {
+  return (count + block - 1) / block;
+}
 
 /// Number of lines of one colour among nlines.
 inline int zebra_lines_of_colour(int nlines, int colour) { return (nlines - colour + 1) / 2; }

@@ -2,6 +2,7 @@
 // The one place that names liftoff's execution and memory spaces, its View aliases and the
 // math functions kernels may call. No other file in kernels/ may test a backend macro.
 #include <Kokkos_Core.hpp>
+#include <type_traits>
 
 namespace liftoff {
 
@@ -23,6 +24,16 @@ using TableView = Kokkos::View<const double*, MemSpace, Kokkos::MemoryTraits<Kok
 // backends), so deep_copy between them is always legal.
 using HostView1D = View1D::HostMirror;
 using HostView2D = View2D::HostMirror;
+
+/// Most lines of one colour that one thread of the zebra line smoother relaxes together
+/// (kernels/line_smoother.hpp, ZebraLineSweep; the multigrid's setup picks the width per level):
+/// for lines that run across the layout's contiguous index (x-lines under LayoutRight) the lines
+/// of a block are 2 doubles apart and share each cache line; for contiguous lines several
+/// interleaved recurrences hide the latency of the Thomas chain. Host backends: 16 and 4; a
+/// device: 1 (one line per thread, neighbouring threads on neighbouring lines).
+constexpr bool kHostMemory = std::is_same<MemSpace, Kokkos::HostSpace>::value;
+constexpr int kLineBlockStrided = kHostMemory ? 16 : 1;
+constexpr int kLineBlockContiguous = kHostMemory ? 4 : 1;
 
 using RangePolicy = Kokkos::RangePolicy<ExecSpace>;
 using MDPolicy2D = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>>;

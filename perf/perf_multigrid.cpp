@@ -5,6 +5,7 @@
 //
 //   perf_multigrid [--full] [--threads N] [--sizes 129,257] [--peclet 10] [--eigen-max 513]
 //                  [--relax-max-sweeps 2000] [--reps 3] [--galerkin]
+//                  [--line-block 0]
 // Multigrid runs V(1,1) with restriction from A^T (transpose_restriction = true, the setting of
 // the recorded figures); --galerkin uses the solver's default R = P^T.
 // Default sizes 129^2 and 257^2 (ctest); --full: 129^2, 257^2, 513^2 and 1025^2.
@@ -35,6 +36,7 @@ struct Args {
   int eigen_max = 513;
   int relax_max_sweeps = 2000;
   int reps = 3;
+  int line_block = 0;     ///< MultigridOptions::line_block (0: the solver's choice)
   bool galerkin = false;  ///< --galerkin: the solver's default R = P^T instead of A^T
 };
 
@@ -50,6 +52,7 @@ Args parse(int argc, char** argv) {
     else if (args.is("--relax-max-sweeps")) a.relax_max_sweeps = args.int_value();
     else if (args.is("--reps")) a.reps = args.int_value();
     else if (args.is("--galerkin")) a.galerkin = true;
+    else if (args.is("--line-block")) a.line_block = args.int_value();
     else args.unknown();
   }
   if (a.sizes.empty()) a.sizes = a.full ? std::vector<int>{129, 257, 513, 1025} : std::vector<int>{129, 257};
@@ -84,6 +87,7 @@ void run(const Args& a) {
     MultigridOptions opt;
     opt.tolerance = 1e-8;
     opt.transpose_restriction = !a.galerkin;
+    opt.line_block = a.line_block;
     Multigrid mg;
     mg.setup(n, n, opt);
     View2D x("x", n, n);

@@ -6,7 +6,7 @@
 // 1e-8 residual reduction from a zero guess.
 //
 //   perf_reynolds [--full] [--threads N] [--sizes 129,257] [--eigen-max 513]
-//                 [--relax-max-sweeps 2000]
+//                 [--relax-max-sweeps 2000] [--line-block 0]
 // Default sizes 129^2 and 257^2 (ctest); --full: 129^2, 257^2, 513^2, 1025^2. SparseLU is
 // skipped above --eigen-max. Run once per thread count (--threads 1, --threads 2).
 // Needs the shared CML pico sample (LIFTOFF_SHARED_DIR); says so and passes without it.
@@ -36,6 +36,7 @@ struct Args {
   std::vector<int> sizes;
   int eigen_max = 513;
   int relax_max_sweeps = 2000;
+  int line_block = 0;  ///< MultigridOptions::line_block (0: the solver's choice)
 };
 
 Args parse(int argc, char** argv) {
@@ -47,6 +48,7 @@ Args parse(int argc, char** argv) {
     else if (args.is("--sizes")) a.sizes = args.int_list();
     else if (args.is("--eigen-max")) a.eigen_max = args.int_value();
     else if (args.is("--relax-max-sweeps")) a.relax_max_sweeps = args.int_value();
+    else if (args.is("--line-block")) a.line_block = args.int_value();
     else args.unknown();
   }
   if (a.sizes.empty())
@@ -90,8 +92,10 @@ void run_size(const Case& c, const Args& args, int n) {
   View2D P("P", n, n);
 
   // Steady solve, default linear solver (BiCGStab + multigrid).
+  ReynoldsOptions om;
+  om.multigrid.line_block = args.line_block;
   ReynoldsSolver s;
-  s.setup(geo.g, c, op);
+  s.setup(geo.g, c, op, om);
   Kokkos::deep_copy(P, 1.0);
   const SolveStats st = s.solve_steady(geo.cv, geo.xf, geo.yf, P);
   const double cells = static_cast<double>(n) * n;
@@ -120,6 +124,7 @@ void run_size(const Case& c, const Args& args, int n) {
   MultigridOptions mo = ReynoldsOptions::default_multigrid();
   mo.tolerance = 1e-8;
   mo.max_cycles = 200;
+  mo.line_block = args.line_block;
   Multigrid mk;
   mk.setup(n, n, mo);
   Kokkos::deep_copy(x, 0.0);

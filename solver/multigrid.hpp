@@ -38,6 +38,12 @@ struct MultigridOptions {
   /// convergence_factor count cycles, history holds the residual after every iteration).
   /// Robust on the non-symmetric Reynolds Newton systems (docs/multigrid.md). Galerkin only.
   bool krylov = false;
+  /// Lines of one colour relaxed together by one thread of the line smoother (1 ..
+  /// kMaxLineBlock, kernels/line_smoother.hpp), in both directions. 0 (default): per level and
+  /// direction, kLineBlockStrided or kLineBlockContiguous (kernels/types.hpp) as the lines run
+  /// across or along the layout's contiguous index, fewer where a level has few lines. Any value
+  /// gives bitwise the same result; it only changes the order of memory accesses.
+  int line_block = 0;
 };
 
 struct MultigridResult {
@@ -78,6 +84,7 @@ class Multigrid {
   struct Level {
     int nx = 0, ny = 0;
     int cx = 1, cy = 1;  ///< coarsening to the next level per direction (2: every other line)
+    int line_block[2] = {1, 1};  ///< lines per work item of the line smoother: x-lines, y-lines
     StencilFields A;     ///< level 0: the caller's five-point system; coarse: nine-point, owned
     View2D x, r, work, mask;
     ProlongationWeights P;  ///< from the next coarser level to this one (not on the coarsest)

@@ -10,26 +10,34 @@
 namespace liftoff {
 
 namespace {
-template <bool Nine>
+template <bool Nine, int MaxBlock>
 int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, int nx, int ny,
-                 int direction, int colour) {
+                 int direction, int colour, int block) {
   const int count = zebra_lines_of_colour(direction == 0 ? ny : nx, colour);
   int bad_line = 0;
   if (count <= 0) return bad_line;
+  ZebraLineSweep<Nine, MaxBlock> op{A, x, work, nx, ny, direction, colour, block, count};
   Kokkos::parallel_reduce(
       direction == 0 ? "liftoff::LineSmoother::sweep_x" : "liftoff::LineSmoother::sweep_y",
-      RangePolicy(0, count), ZebraLineSweep<Nine>{A, x, work, nx, ny, direction, colour},
-      Kokkos::Max<int>(bad_line));
+      RangePolicy(0, zebra_line_blocks(count, block)), op, Kokkos::Max<int>(bad_line));
   return bad_line;
+}
+
+template <bool Nine>
+int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, int nx, int ny,
+                 int direction, int colour, int block) {
+  return block > 1 ? sweep_colour<Nine, kMaxLineBlock>(A, x, work, nx, ny, direction, colour, block)
+                   : sweep_colour<Nine, 1>(A, x, work, nx, ny, direction, colour, 1);
 }
 }  // namespace
 
 void Multigrid::sweep_direction(int l, int direction) {
   Level& lev = levels_[l];
+  const int block = lev.line_block[direction];
   for (int colour = 0; colour < 2; ++colour) {
     const int bad_line =
-        l == 0 ? sweep_colour<false>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour)
-               : sweep_colour<true>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour);
+        l == 0 ? sweep_colour<false>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour, block)
+               : sweep_colour<true>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour, block);
     if (bad_line > 0) {  // the Max reducer starts from INT_MIN
       throw Error("Multigrid: zero pivot in the tridiagonal solve of " +
                   std::string(direction == 0 ? "x-line j = " : "y-line i = ") +

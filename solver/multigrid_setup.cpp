@@ -1,5 +1,6 @@
 // Multigrid set-up: the level hierarchy (sizes and every View, allocated once) and, per solve,
 // the prolongation weights and Galerkin coarse operators of the caller's system.
+#include <algorithm>
 #include <string>
 
 #include "kernels/line_smoother.hpp"
@@ -28,6 +29,9 @@ void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
   LIFTOFF_REQUIRE(options.max_cycles >= 1, "Multigrid::setup: max_cycles < 1");
   LIFTOFF_REQUIRE(options.tolerance >= 0.0, "Multigrid::setup: tolerance < 0");
   LIFTOFF_REQUIRE(options.correction_scale > 0.0, "Multigrid::setup: correction_scale <= 0");
+  LIFTOFF_REQUIRE(options.line_block >= 0 && options.line_block <= kMaxLineBlock,
+                  "Multigrid::setup: line_block " + std::to_string(options.line_block) +
+                      " is outside 0 .. " + std::to_string(kMaxLineBlock));
   options_ = options;
   levels_.clear();
 
@@ -76,6 +80,16 @@ void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
         lev.AT.aSE = field(tag, "AT.aSE", lx, ly);
         lev.AT.aSW = field(tag, "AT.aSW", lx, ly);
       }
+    }
+    // x-lines step along i (stride(0)), y-lines along j (stride(1)); every field of a level
+    // shares r's layout (bind_fine checks the caller's). The width keeps >= 4 work items per
+    // thread; any width gives the same bits.
+    for (int d = 0; d < 2; ++d) {
+      const int colour_lines = zebra_lines_of_colour(d == 0 ? ly : lx, 0);
+      const int widest = lev.r.stride(d) != 1 ? kLineBlockStrided : kLineBlockContiguous;
+      const int fit = colour_lines / (4 * ExecSpace().concurrency());
+      lev.line_block[d] = options.line_block > 0 ? options.line_block
+                                                 : std::max(1, std::min(widest, fit));
     }
     lev.partial = View1D(tag + ".partial", lx);
     if (l == 0) lev.partial2 = View1D(tag + ".partial2", lx);

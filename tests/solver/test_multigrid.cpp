@@ -253,6 +253,66 @@ void solution_bits_checksum() {
   }
 }
 
+// ---------------------------------------------------------------- line blocks
+// The smoother's block width (MultigridOptions::line_block: lines of one colour that one thread
+// relaxes together) changes only the order of memory accesses: every width gives the bits of
+// width 1, on the five-point fine level and the nine-point coarse levels, in both directions, on
+// line counts that are not multiples of the width; and a zero pivot on a line inside a block is
+// reported on that line.
+void line_block_widths_give_identical_bits() {
+  const int nx = 71, ny = 54;
+  Stencil5 A;
+  test::build_model_problem(model(nx, ny, 30.0, 3.0), A);
+  HostView2D ref_cycle, ref_relax;
+  for (const int width : {1, 2, 3, 7, 16, 0}) {
+    MultigridOptions opt;
+    opt.cycle = MultigridOptions::Cycle::W;
+    opt.tolerance = 1e-9;
+    opt.line_block = width;
+    Multigrid mg;
+    mg.setup(nx, ny, opt);
+    View2D x("x", nx, ny), y("y", nx, ny);
+    test::fill_random(x, 0.0, 2.0, 11);
+    EXPECT_TRUE(mg.solve(A, x).converged) << "width " << width;
+    test::fill_random(y, 0.0, 2.0, 11);
+    mg.relax_only(A, y, 7, 0.0);
+    auto hx = Kokkos::create_mirror_view_and_copy(HostSpace(), x);
+    auto hy = Kokkos::create_mirror_view_and_copy(HostSpace(), y);
+    if (width == 1) {
+      ref_cycle = hx;
+      ref_relax = hy;
+      continue;
+    }
+    EXPECT_EQ(std::memcmp(hx.data(), ref_cycle.data(), sizeof(double) * hx.size()), 0)
+        << "multigrid, width " << width;
+    EXPECT_EQ(std::memcmp(hy.data(), ref_relax.data(), sizeof(double) * hy.size()), 0)
+        << "relaxation, width " << width;
+  }
+  auto hP = Kokkos::create_mirror_view_and_copy(HostSpace(), A.aP);
+  hP(0, 21) = 0.0;  // first pivot of x-line j = 21 (a decoupled edge node)
+  Kokkos::deep_copy(A.aP, hP);
+  for (const int width : {1, 3, 16}) {
+    MultigridOptions opt;
+    opt.line_block = width;
+    Multigrid mg;
+    mg.setup(nx, ny, opt);
+    View2D x("x", nx, ny);
+    try {
+      mg.solve(A, x);
+      ADD_FAILURE() << "no exception, width " << width;
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("zero pivot in the tridiagonal solve of x-line j = 21 on level 0"),
+                std::string::npos)
+          << msg;
+    }
+  }
+  MultigridOptions bad;
+  bad.line_block = kMaxLineBlock + 1;
+  Multigrid mg;
+  EXPECT_THROW(mg.setup(nx, ny, bad), Error);
+}
+
 // ---------------------------------------------------------------- no allocation, labels
 int g_allocations = 0;
 int g_unlabelled = 0;
@@ -361,6 +421,7 @@ TEST(Multigrid, ConvergenceFactorIsGridIndependent) { convergence_factor_is_grid
 TEST(Multigrid, OddSizesAndGradedGrids) { odd_sizes_and_graded_grids(); }
 TEST(Multigrid, FullMultigridColdStart) { full_multigrid_cold_start(); }
 TEST(Multigrid, SolutionBitsChecksum) { solution_bits_checksum(); }
+TEST(Multigrid, LineBlockWidthsGiveIdenticalBits) { line_block_widths_give_identical_bits(); }
 TEST(Multigrid, SolveAllocatesNothingAndLabelsKernels) {
   solve_allocates_nothing_and_labels_kernels();
 }
