@@ -242,6 +242,7 @@ void setup_on(AttitudeSolver& solver, const Case& c, const Grid& from, const Hos
 void add_cost(EquilibriumResult& to, const EquilibriumResult& stage) {
   to.iterations += stage.iterations;
   to.reynolds_solves += stage.reynolds_solves;
+  to.linearized_solves += stage.linearized_solves;
   for (const std::string& s : stage.log) to.log.push_back(s);
 }
 
@@ -315,6 +316,7 @@ std::vector<EquilibriumResult> fly_operating_points(const Case& c, AttitudeSolve
       r.log.insert(r.log.begin(), cost.log.begin(), cost.log.end());
       r.iterations += cost.iterations;
       r.reynolds_solves += cost.reynolds_solves;
+      r.linearized_solves += cost.linearized_solves;
       r.grid_adaptations = 2;
       r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }

@@ -108,6 +108,7 @@ struct AttitudeSolver::Impl {
   // Every point whose spacing the Reynolds solve needs positive (CVs and faces).
   std::vector<PlanePoint> solver_points;
   int solves = 0;
+  int linearized = 0;  // linearised responses (evaluate_linearized)
   long reynolds_iterations = 0;
   double reynolds_seconds = 0.0;
 
@@ -146,6 +147,21 @@ struct AttitudeSolver::Impl {
       reynolds_seconds += st.seconds;
     } else {
       Kokkos::deep_copy(P, 1.0);  // no disk motion: ambient pressure, no air-bearing force
+    }
+    return loads_at(a);
+  }
+
+  /// The same with the pressure's linearised response from the current P (a solution at a
+  /// nearby attitude): one Newton step (ReynoldsSolver::linearized_steady), for the Jacobian.
+  AttitudeLoads evaluate_linearized(const Attitude& a) {
+    compute_spacing(clr, a, h_cv, h_xf, h_yf);
+    if (op.rpm > 0.0) {
+      const SolveStats st = rey.linearized_steady(h_cv, h_xf, h_yf, P);
+      ++linearized;
+      reynolds_iterations += st.iterations;
+      reynolds_seconds += st.seconds;
+    } else {
+      Kokkos::deep_copy(P, 1.0);
     }
     return loads_at(a);
   }
@@ -360,6 +376,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   const int solves0 = m.solves;
+  const int linearized0 = m.linearized;
   EquilibriumResult res;
   res.op = m.op;
   auto note = [&](const std::string& s) {
@@ -405,8 +422,11 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
   bool failed = false, descending = false;
 
   // Forward-difference Jacobian of the residual (and of the physical loads) at u.
+  // linearized: the perturbed pressures are the linearised responses from the current pressure
+  // (one Newton step each, error second order in the step: enough for Newton's Jacobian); the
+  // stiffness at the solution uses full solves.
   auto jacobian = [&](const std::array<double, 3>& uc, const AttitudeLoads& lc, Eigen::Matrix3d& Jr,
-                      Eigen::Matrix3d& Jphys) {
+                      Eigen::Matrix3d& Jphys, bool linearized) {
     const std::array<double, 3> tc = Impl::totals(lc);
     // In hard contact the spacing change of an angle step over the slider's length must stay
     // as small as that of the height step: 0.2 urad moves the leading edge by 0.4 nm, a 40 %
@@ -425,7 +445,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
         }
         Kokkos::deep_copy(m.P, m.P_base);
         try {
-          const AttitudeLoads lp = m.evaluate(ap);
+          const AttitudeLoads lp = linearized ? m.evaluate_linearized(ap) : m.evaluate(ap);
           const std::array<double, 3> tp = Impl::totals(lp);
           for (int i = 0; i < 3; ++i) {
             Jr(i, k) = (lp.residual[i] - lc.residual[i]) / step;
@@ -466,10 +486,11 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
     {
       char b[256];
       std::snprintf(b, sizeof b,
-                    "iter %2d: %s, error %.3e (F %.2e, Mp %.2e, Mr %.2e), %d solves, %ld Reynolds "
-                    "iterations, %.3f s in Reynolds",
+                    "iter %2d: %s, error %.3e (F %.2e, Mp %.2e, Mr %.2e), %d solves + %d linearised, "
+                    "%ld Reynolds iterations, %.3f s in Reynolds",
                     it, fmt_attitude(from_scaled(u)).c_str(), err, loads.residual[0], loads.residual[1],
-                    loads.residual[2], m.solves - solves0, m.reynolds_iterations, m.reynolds_seconds);
+                    loads.residual[2], m.solves - solves0, m.linearized - linearized0, m.reynolds_iterations,
+                    m.reynolds_seconds);
       note(b);
     }
     res.iterations = it;
@@ -503,7 +524,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
     }
     descending = false;
     try {
-      jacobian(u, loads, Jr, Jphys);
+      jacobian(u, loads, Jr, Jphys, true);
     } catch (const Error& e) {
       res.message = std::string("Reynolds solve failed while differentiating: ") + e.what();
       failed = true;
@@ -648,9 +669,34 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
   res.attitude = from_scaled(u);
   res.loads = loads;
   res.error = loads.error();
+  // Stiffness at the solution: central differences of the linearised responses (their
+  // second-order errors cancel, so the derivative is second-order accurate in the step), or
+  // one-sided full solves when a step would cross the spacing floor.
+  auto central_stiffness = [&](Eigen::Matrix3d& K) -> bool {
+    for (int k = 0; k < 3; ++k) {
+      std::array<double, 3> t[2];
+      for (int side = 0; side < 2; ++side) {
+        std::array<double, 3> up = u;
+        up[k] += side == 0 ? fd[k] : -fd[k];
+        const Attitude ap = from_scaled(up);
+        if (m.least_solver_spacing(ap) < 0.5 * m.opt.spacing_floor_m) return false;
+        Kokkos::deep_copy(m.P, m.P_base);
+        t[side] = Impl::totals(m.evaluate_linearized(ap));
+      }
+      for (int i = 0; i < 3; ++i) K(i, k) = -(t[0][i] - t[1][i]) / (2.0 * fd[k] * (k == 0 ? kNm : kUrad));
+    }
+    Kokkos::deep_copy(m.P, m.P_base);
+    return true;
+  };
   if (res.converged && m.opt.compute_stiffness) {
     try {
-      jacobian(u, loads, Jr, Jphys);
+      Eigen::Matrix3d K;
+      const bool hard_contact = loads.contact.force_N > 0.01 * m.preload;
+      if (!hard_contact && central_stiffness(K)) {
+        Jphys = -K;
+      } else {
+        jacobian(u, loads, Jr, Jphys, false);
+      }
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) res.stiffness[i][j] = -Jphys(i, j);
       res.stiffness_computed = true;
@@ -668,6 +714,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
   res.poi_spacing_m.clear();
   for (const PointOfInterest& p : m.c.slider.poi) res.poi_spacing_m.push_back(spacing_at(res.attitude, p.x_m, p.y_m));
   res.reynolds_solves = m.solves - solves0;
+  res.linearized_solves = m.linearized - linearized0;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (res.converged)
     note("converged: " + fmt_attitude(res.attitude));

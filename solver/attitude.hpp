@@ -78,6 +78,7 @@ struct EquilibriumResult {
   std::array<std::array<double, 3>, 3> stiffness_cml{};
   int iterations = 0;       ///< Newton iterations
   int reynolds_solves = 0;  ///< full Reynolds solves, stiffness included
+  int linearized_solves = 0;  ///< linearised responses (one Newton step) for Newton's Jacobians
   int grid_adaptations = 0; ///< pressure adaptations of the grid for this point (solver/adapt.hpp)
   double wall_time_s = 0.0;
   std::vector<std::string> log;

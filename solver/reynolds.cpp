@@ -264,7 +264,13 @@ double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, Cons
 SolveStats ReynoldsSolver::solve_steady(ConstView2D h_cv, ConstView2D h_xface,
                                         ConstView2D h_yface, View2D P) {
   ProfileRegion region("liftoff::Reynolds::solve_steady");
-  return solve_impl(h_cv, h_xface, h_yface, 0.0, P);
+  return solve_impl(h_cv, h_xface, h_yface, 0.0, false, P);
+}
+
+SolveStats ReynoldsSolver::linearized_steady(ConstView2D h_cv, ConstView2D h_xface,
+                                             ConstView2D h_yface, View2D P) {
+  ProfileRegion region("liftoff::Reynolds::linearized_steady");
+  return solve_impl(h_cv, h_xface, h_yface, 0.0, true, P);
 }
 
 SolveStats ReynoldsSolver::solve_transient(ConstView2D h_cv, ConstView2D h_xface,
@@ -302,11 +308,11 @@ SolveStats ReynoldsSolver::solve_transient(ConstView2D h_cv, ConstView2D h_xface
   s.k1 = sig * c1 / hist.dt_s;
   s.k2 = sig * c2 / hist.dt_s;
   Kokkos::parallel_for("liftoff::Reynolds::squeeze_history", policy(nx_, ny_), s);
-  return solve_impl(h_cv, h_xface, h_yface, sig * c0 / hist.dt_s, P);
+  return solve_impl(h_cv, h_xface, h_yface, sig * c0 / hist.dt_s, false, P);
 }
 
 SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
-                                      double sq0, View2D P) {
+                                      double sq0, bool single_step, View2D P) {
   Kokkos::Timer timer;
   SolveStats st;
   LIFTOFF_REQUIRE(static_cast<int>(P.extent(0)) == nx_ && static_cast<int>(P.extent(1)) == ny_,
@@ -362,6 +368,17 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     // Newton step is a descent direction; the norm is summed deterministically)
     double rt = 0.0, dmax = 0.0;
     bool accepted = false, small = false;
+    if (single_step) {  // the linearised response: take the (positivity-limited) step as it is
+      Kokkos::parallel_reduce("liftoff::Reynolds::update", pol, ReynoldsUpdate{P, dP, Pt, alpha},
+                              Kokkos::Max<double>(dmax));
+      Kokkos::deep_copy(P, Pt);
+      int bad = 0;
+      Kokkos::parallel_reduce("liftoff::Reynolds::check_pressure", pol, ReynoldsBadCount{P}, bad);
+      if (bad > 0) fail_at_bad_node(P, it, "non-positive or non-finite pressure");
+      st.update_history.push_back(dmax / pmax);
+      st.converged = true;
+      break;
+    }
     for (int k = 0; k <= opt_.max_backtracks; ++k) {
       dmax = 0.0;
       Kokkos::parallel_reduce("liftoff::Reynolds::update", pol, ReynoldsUpdate{P, dP, Pt, alpha},

@@ -106,6 +106,11 @@ class ReynoldsSolver {
   /// exit. Throws liftoff::Error naming node, position and iteration on a non-positive or
   /// non-finite pressure or spacing, on divergence, or (by default) on non-convergence.
   SolveStats solve_steady(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, View2D P);
+  /// One Newton step of the steady equation from P, which must solve it at a nearby spacing:
+  /// the linearised response of the pressure to the spacing change (its error is second order
+  /// in the change), for finite-difference Jacobians of the loads. No line search; the
+  /// positivity limit applies. Stats: one iteration, converged = true.
+  SolveStats linearized_steady(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, View2D P);
   /// One implicit time step (Euler or BDF2) of sigma dT(PH) with the new spacings.
   SolveStats solve_transient(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
                              const TransientHistory& hist, View2D P);
@@ -137,6 +142,7 @@ class ReynoldsSolver {
   ReynoldsAssemble make_assemble(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
                                  double sq0) const;
   SolveStats solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, double sq0,
+                        bool single_step,
                         View2D P);
   void check_spacing(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface) const;
   [[noreturn]] void fail_at_bad_node(ConstView2D P, int iteration, const std::string& what) const;

@@ -47,6 +47,7 @@ nlohmann::json equilibrium_json(const EquilibriumResult& r, const std::vector<st
   j["stiffness_cml"] = matrix(r.stiffness_cml);
   j["iterations"] = r.iterations;
   j["reynolds_solves"] = r.reynolds_solves;
+  j["linearized_reynolds_solves"] = r.linearized_solves;
   j["grid_adaptations"] = r.grid_adaptations;
   j["wall_time_s"] = r.wall_time_s;
   return j;
