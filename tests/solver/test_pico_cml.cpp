@@ -98,8 +98,35 @@ void pico_pitch_stiffness() {
   EXPECT_NEAR(r.stiffness_cml[1][1], 0.4333, 0.10 * 0.4333);
 }
 
+/// The pico sample at 2000 rpm, where CML Air's quasi-Newton search oscillates and does not
+/// converge (issue #5): liftoff's Newton converges from CML's initial guess, on the uniform and on
+/// the adapted 97^2 grid, in a handful of iterations, with the loads balancing the suspension.
+void pico_converges_at_2000_rpm() {
+  LIFTOFF_REQUIRE_SHARED(run_dat, "reference/cml-samples/pico/run.dat");
+  for (int adapt : {0, 1}) {
+    Case c = load_case(run_dat);
+    c.disk.rpm = {2000.0};
+    c.numerics.grid.nx = c.numerics.grid.ny = 97;
+    c.numerics.grid.adapt = adapt;
+    c.numerics.compute_stiffness = false;
+    AttitudeSolver s;
+    const EquilibriumResult r = fly_operating_points(c, s, AttitudeOptions{}).at(0);
+    ASSERT_TRUE(r.converged) << (adapt ? "adapted: " : "uniform: ") << r.message;
+    EXPECT_LE(r.iterations, 12) << "adapt " << adapt;
+    const AttitudeLoads& l = r.loads;
+    const double f0 = c.suspension.preload_N;
+    EXPECT_NEAR(l.air.force_N + l.contact.force_N, f0, 1e-4 * f0) << "adapt " << adapt;
+    EXPECT_LE(l.error(), c.numerics.equilibrium_tolerance) << "adapt " << adapt;
+    EXPECT_GT(r.attitude.fly_height_m, 0.0);
+    std::printf("pico 2000 rpm, 97^2 %s: h_te %.4f nm, pitch %.3f urad, %d Newton iterations\n",
+                adapt ? "adapted" : "uniform", r.attitude.fly_height_m * 1e9, r.attitude.pitch_rad * 1e6,
+                r.iterations);
+  }
+}
+
 }  // namespace
 
+TEST(PicoCml, ConvergesAt2000Rpm) { pico_converges_at_2000_rpm(); }
 TEST(PicoCml, AdaptedFlyHeightMinSpacingRollStiffness) { pico_agrees_with_cml_air(); }
 TEST(PicoCml, UniformFlyHeightMinSpacing) { pico_uniform_agrees_with_cml_uniform(); }
 TEST(PicoCml, DISABLED_PitchStiffness) { pico_pitch_stiffness(); }
