@@ -352,6 +352,25 @@ KOKKOS_INLINE_FUNCTION double prolongation_weight(const ProlongationWeights& P, 
   return w;
 }
 
+/// Which of fine index i's coarse neighbours (coarse_neighbours) coarse index I is: 0 (lo), 1 (hi,
+/// when distinct from lo) or -1 (neither). prolongation_weight(i, j, I, J) is the weight of slot
+/// (slot(i, I), slot(j, J)) (w00, w10, w01, w11), or 0 when either slot is -1.
+KOKKOS_INLINE_FUNCTION int coarse_slot(int i, int n, int c, int I) {
+  int lo, hi;
+  coarse_neighbours(i, n, c, lo, hi);
+  if (I == lo) return 0;
+  return (hi != lo && I == hi) ? 1 : -1;
+}
+
+/// The weight of slot (a, b) of fine node (i, j) (a, b from coarse_slot; 0 when either is -1).
+/// Equals prolongation_weight(...) bit for bit, except that it gives +0.0 for a weight of -0.0.
+KOKKOS_INLINE_FUNCTION double slot_weight(const ProlongationWeights& P, int i, int j, int a,
+                                          int b) {
+  if (a < 0 || b < 0) return 0.0;
+  if (b == 0) return a == 0 ? P.w00(i, j) : P.w10(i, j);
+  return a == 0 ? P.w01(i, j) : P.w11(i, j);
+}
+
 /// Weights of coarse points (identity) and of points between two coarse points on a grid line
 /// (the stencil collapsed across the line, as in Dendy's black-box multigrid: aW' = aW + aNW +
 /// aSW, aE' likewise, weights aW' / d and aE' / d with d = aP - aN - aS, the collapsed diagonal).
@@ -471,11 +490,26 @@ struct GalerkinOperator {
   KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
     double acc[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};  // [dI+1][dJ+1]
     const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
+    // coarse neighbours of the fine rows fi - 2 .. fi + 2 and columns fj - 2 .. fj + 2, and
+    // the slots of the rows and columns fi - 1 .. fi + 1, fj - 1 .. fj + 1 towards (I, J)
+    int ilo[5], ihi[5], jlo[5], jhi[5], as[3], bs[3];
+    for (int t = 0; t < 5; ++t) {
+      const int qi = fi - 2 + t, qj = fj - 2 + t;
+      ilo[t] = ihi[t] = jlo[t] = jhi[t] = 0;
+      if (qi >= 0 && qi < nx) coarse_neighbours(qi, nx, cx, ilo[t], ihi[t]);
+      if (qj >= 0 && qj < ny) coarse_neighbours(qj, ny, cy, jlo[t], jhi[t]);
+    }
+    for (int t = 0; t < 3; ++t) {
+      const int pi = fi - 1 + t, pj = fj - 1 + t;
+      as[t] = (pi < 0 || pi >= nx) ? -1 : coarse_slot(pi, nx, cx, I);
+      bs[t] = (pj < 0 || pj >= ny) ? -1 : coarse_slot(pj, ny, cy, J);
+    }
     for (int pi = fi - 1; pi <= fi + 1; ++pi) {
       if (pi < 0 || pi >= nx) continue;
       for (int pj = fj - 1; pj <= fj + 1; ++pj) {
         if (pj < 0 || pj >= ny) continue;
-        const double wp = prolongation_weight(Q, nx, ny, cx, cy, pi, pj, I, J);
+        // prolongation_weight(Q, ..., pi, pj, I, J)
+        const double wp = slot_weight(Q, pi, pj, as[pi - fi + 1], bs[pj - fj + 1]);
         if (wp == 0.0) continue;
         for (int dj = -1; dj <= 1; ++dj) {
           const int qj = pj + dj;
@@ -486,9 +520,8 @@ struct GalerkinOperator {
             const double apq = (di == 0 && dj == 0) ? A.aP(pi, pj)
                                                     : -neighbour_coef<Nine>(A, pi, pj, di, dj);
             if (apq == 0.0) continue;
-            int il, ih, jl, jh;
-            coarse_neighbours(qi, nx, cx, il, ih);
-            coarse_neighbours(qj, ny, cy, jl, jh);
+            const int ti = qi - fi + 2, tj = qj - fj + 2;
+            const int il = ilo[ti], ih = ihi[ti], jl = jlo[tj], jh = jhi[tj];
             const int Is[2] = {il, ih}, Js[2] = {jl, jh};
             const double ws[2][2] = {{P.w00(qi, qj), P.w01(qi, qj)}, {P.w10(qi, qj), P.w11(qi, qj)}};
             for (int a = 0; a < (ih != il ? 2 : 1); ++a)
@@ -524,14 +557,23 @@ struct RestrictResidual {
   ProlongationWeights P;  // the restriction's weights Q
   View2D bc, xc;  // coarse
   int nx = 0, ny = 0, cx = 2, cy = 2;
+  // Sum over the fine neighbourhood in the order pi, then pj, of w r with w =
+  // prolongation_weight (the slots found once per fine row and column).
   KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
     const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
+    int bs[3];
+    for (int t = 0; t < 3; ++t) {
+      const int pj = fj - 1 + t;
+      bs[t] = (pj < 0 || pj >= ny) ? -1 : coarse_slot(pj, ny, cy, J);
+    }
     double sum = 0.0;
     for (int pi = fi - 1; pi <= fi + 1; ++pi) {
       if (pi < 0 || pi >= nx) continue;
-      for (int pj = fj - 1; pj <= fj + 1; ++pj) {
-        if (pj < 0 || pj >= ny) continue;
-        const double w = prolongation_weight(P, nx, ny, cx, cy, pi, pj, I, J);
+      const int a = coarse_slot(pi, nx, cx, I);
+      if (a < 0) continue;
+      for (int t = 0; t < 3; ++t) {
+        const int pj = fj - 1 + t;
+        const double w = slot_weight(P, pi, pj, a, bs[t]);
         if (w != 0.0) sum += w * r(pi, pj);
       }
     }
