@@ -108,7 +108,7 @@ struct AttitudeSolver::Impl {
   // Every point whose spacing the Reynolds solve needs positive (CVs and faces).
   std::vector<PlanePoint> solver_points;
   int solves = 0;
-  int linearized = 0;  // linearised responses (evaluate_linearized)
+  int linearized_solves = 0;  // linearised responses (evaluate(a, true))
   long reynolds_iterations = 0;
   double reynolds_seconds = 0.0;
 
@@ -138,30 +138,19 @@ struct AttitudeSolver::Impl {
     if (tolerance_override > 0.0) rey.set_tolerance(tolerance_override, quadratic_stop);
   }
 
-  AttitudeLoads evaluate(const Attitude& a) {
+  /// Reynolds solve (warm start from the current P) and the loads at attitude a. linearized:
+  /// the pressure's linearised response from the current P (a solution at a nearby attitude),
+  /// one Newton step (ReynoldsSolver::linearized_steady), for the Jacobians.
+  AttitudeLoads evaluate(const Attitude& a, bool linearized = false) {
     compute_spacing(clr, a, h_cv, h_xf, h_yf);
     if (op.rpm > 0.0) {
-      const SolveStats st = rey.solve_steady(h_cv, h_xf, h_yf, P);
-      ++solves;
+      const SolveStats st = linearized ? rey.linearized_steady(h_cv, h_xf, h_yf, P)
+                                       : rey.solve_steady(h_cv, h_xf, h_yf, P);
+      ++(linearized ? linearized_solves : solves);
       reynolds_iterations += st.iterations;
       reynolds_seconds += st.seconds;
     } else {
       Kokkos::deep_copy(P, 1.0);  // no disk motion: ambient pressure, no air-bearing force
-    }
-    return loads_at(a);
-  }
-
-  /// The same with the pressure's linearised response from the current P (a solution at a
-  /// nearby attitude): one Newton step (ReynoldsSolver::linearized_steady), for the Jacobian.
-  AttitudeLoads evaluate_linearized(const Attitude& a) {
-    compute_spacing(clr, a, h_cv, h_xf, h_yf);
-    if (op.rpm > 0.0) {
-      const SolveStats st = rey.linearized_steady(h_cv, h_xf, h_yf, P);
-      ++linearized;
-      reynolds_iterations += st.iterations;
-      reynolds_seconds += st.seconds;
-    } else {
-      Kokkos::deep_copy(P, 1.0);
     }
     return loads_at(a);
   }
@@ -376,7 +365,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   const int solves0 = m.solves;
-  const int linearized0 = m.linearized;
+  const int linearized0 = m.linearized_solves;
   EquilibriumResult res;
   res.op = m.op;
   auto note = [&](const std::string& s) {
@@ -445,7 +434,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
         }
         Kokkos::deep_copy(m.P, m.P_base);
         try {
-          const AttitudeLoads lp = linearized ? m.evaluate_linearized(ap) : m.evaluate(ap);
+          const AttitudeLoads lp = m.evaluate(ap, linearized);
           const std::array<double, 3> tp = Impl::totals(lp);
           for (int i = 0; i < 3; ++i) {
             Jr(i, k) = (lp.residual[i] - lc.residual[i]) / step;
@@ -489,7 +478,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
                     "iter %2d: %s, error %.3e (F %.2e, Mp %.2e, Mr %.2e), %d solves + %d linearised, "
                     "%ld Reynolds iterations, %.3f s in Reynolds",
                     it, fmt_attitude(from_scaled(u)).c_str(), err, loads.residual[0], loads.residual[1],
-                    loads.residual[2], m.solves - solves0, m.linearized - linearized0, m.reynolds_iterations,
+                    loads.residual[2], m.solves - solves0, m.linearized_solves - linearized0, m.reynolds_iterations,
                     m.reynolds_seconds);
       note(b);
     }
@@ -681,7 +670,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
         const Attitude ap = from_scaled(up);
         if (m.least_solver_spacing(ap) < 0.5 * m.opt.spacing_floor_m) return false;
         Kokkos::deep_copy(m.P, m.P_base);
-        t[side] = Impl::totals(m.evaluate_linearized(ap));
+        t[side] = Impl::totals(m.evaluate(ap, true));
       }
       for (int i = 0; i < 3; ++i) K(i, k) = -(t[0][i] - t[1][i]) / (2.0 * fd[k] * (k == 0 ? kNm : kUrad));
     }
@@ -714,7 +703,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
   res.poi_spacing_m.clear();
   for (const PointOfInterest& p : m.c.slider.poi) res.poi_spacing_m.push_back(spacing_at(res.attitude, p.x_m, p.y_m));
   res.reynolds_solves = m.solves - solves0;
-  res.linearized_solves = m.linearized - linearized0;
+  res.linearized_solves = m.linearized_solves - linearized0;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (res.converged)
     note("converged: " + fmt_attitude(res.attitude));
