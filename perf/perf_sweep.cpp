@@ -5,7 +5,10 @@
 // processes live in apps/cmd_sweep.cpp), each configuration in a fresh folder.
 //   perf_sweep            4 points at 33 x 33 (ctest)
 //   perf_sweep --full     8 points (crown 2..30 nm) at 65 x 65
-//   [--points N] [--grid N] [--repeat R]
+//   perf_sweep --monte-carlo N [--grid 65]   the study's tolerance run (scripts/study.sh: crown
+//                         normal(15, 2), camber uniform(5, 15), seed 7) with N samples: one sweep
+//                         of many points, where the last point's tail weighs little
+//   [--points N] [--grid N] [--repeat R] [--skip-threads (no 2-thread run)]
 // Checks that the worker processes write the same TOV table as the in-process run (both one
 // thread per point: identical text), and the 2-thread run agrees to 1e-6 relative (a reduction
 // order may change the last bits), and reports the 2-job speed-up over the 1-job run.
@@ -31,18 +34,27 @@ struct Config {
   int jobs, threads;
 };
 
-/// The TOV column of sweep.csv, as text (exact comparison of what the runs wrote).
+/// The take_off_velocity_m_s column of sweep.csv, as text (exact comparison of what the runs
+/// wrote).
 std::vector<std::string> tov_column(const std::string& csv) {
   std::ifstream f(csv);
   std::string line;
   std::vector<std::string> out;
-  std::getline(f, line);  // header: crown_nm,take_off_velocity_m_s,...
+  auto split = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::stringstream ss(l);
+    std::string x;
+    while (std::getline(ss, x, ',')) v.push_back(x);
+    return v;
+  };
+  std::getline(f, line);
+  const std::vector<std::string> head = split(line);
+  size_t col = 1;
+  for (size_t i = 0; i < head.size(); ++i)
+    if (head[i] == "take_off_velocity_m_s") col = i;
   while (std::getline(f, line)) {
-    std::stringstream ss(line);
-    std::string a, b;
-    std::getline(ss, a, ',');
-    std::getline(ss, b, ',');
-    out.push_back(b);
+    const std::vector<std::string> v = split(line);
+    out.push_back(col < v.size() ? v[col] : "");
   }
   return out;
 }
@@ -59,11 +71,15 @@ double load_average() {
 
 int main(int argc, char** argv) {
   liftoff::perf::ArgReader args(argc, argv, "perf_sweep");
-  int points = 4, grid = 33, repeat = 1;
-  bool full = false;
+  int points = 4, grid = 33, repeat = 1, samples = 0;
+  bool full = false, skip_threads = false;
   while (args.next()) {
     if (args.is("--full"))
       points = 8, grid = 65, full = true;
+    else if (args.is("--monte-carlo"))
+      samples = args.int_value(), grid = 65;
+    else if (args.is("--skip-threads"))
+      skip_threads = true;
     else if (args.is("--points"))
       points = args.int_value();
     else if (args.is("--grid"))
@@ -78,13 +94,23 @@ int main(int argc, char** argv) {
   const auto tmp = std::filesystem::temp_directory_path() / ("liftoff_perf_sweep_" + std::to_string(::getpid()));
   // crown 0..30 nm in `points` values (--full: 2..30 nm: the crown-0 point's continuation fails
   // to converge at 65 x 65, a solver gap that would make the timings measure a failure)
-  char spec[64];
-  if (full)
-    std::snprintf(spec, sizeof spec, "crown_nm=2:30:%.17g", 28.0 / std::max(1, points - 1));
-  else
-    std::snprintf(spec, sizeof spec, "crown_nm=0:30:%.17g", 30.0 / std::max(1, points - 1));
-  std::printf("perf_sweep: %d points (--set %s) at %d x %d, nutcracker-like slider, quasi-static TOV\n", points,
-              spec, grid, grid);
+  std::string what;
+  if (samples > 0) {
+    points = samples;
+    what = "--monte-carlo " + std::to_string(samples) +
+           " --vary 'crown_nm=normal(15,2)' --vary 'camber_nm=uniform(5,15)' --seed 7";
+  } else {
+    // crown 0..30 nm in `points` values (--full: 2..30 nm: the crown-0 point's continuation
+    // failed to converge at 65 x 65, a solver gap that would make the timings measure a failure)
+    char spec[64];
+    if (full)
+      std::snprintf(spec, sizeof spec, "crown_nm=2:30:%.17g", 28.0 / std::max(1, points - 1));
+    else
+      std::snprintf(spec, sizeof spec, "crown_nm=0:30:%.17g", 30.0 / std::max(1, points - 1));
+    what = std::string("--set ") + spec;
+  }
+  std::printf("perf_sweep: %d points (%s) at %d x %d, nutcracker-like slider, quasi-static TOV\n", points,
+              what.c_str(), grid, grid);
   const Config configs[] = {{"jobs 1, 1 thread", 1, 1}, {"jobs 1, 2 threads", 1, 2}, {"jobs 2, 1 thread each", 2, 2}};
   double best[3] = {1e300, 1e300, 1e300};
   std::printf("load average before: %.2f on %u cores\n", load_average(), std::thread::hardware_concurrency());
@@ -93,10 +119,11 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeat; ++r)
     for (int k = 0; k < 3; ++k) {
       const Config& c = configs[k];
+      if (skip_threads && k == 1) continue;
       const std::string dir = (tmp / ("c" + std::to_string(k))).string();
       std::filesystem::remove_all(dir);
       const std::string cmd = "OMP_PROC_BIND=false OMP_WAIT_POLICY=passive OMP_NUM_THREADS=" +
-                              std::to_string(c.threads) + " '" + exe + "' sweep '" + case_file + "' --set " + spec +
+                              std::to_string(c.threads) + " '" + exe + "' sweep '" + case_file + "' " + what +
                               " --nx " + std::to_string(grid) + " --ny " + std::to_string(grid) + " --jobs " +
                               std::to_string(c.jobs) + " --no-plots -o '" + dir + "' > '" + dir + ".log' 2>&1";
       std::filesystem::create_directories(tmp);
@@ -124,9 +151,11 @@ int main(int argc, char** argv) {
     }
   std::printf("%-24s %10s %14s %10s\n", "configuration", "wall (s)", "points/minute", "vs jobs 1");
   for (int k = 0; k < 3; ++k)
-    std::printf("%-24s %10.2f %14.1f %9.2fx\n", configs[k].name, best[k], points * 60.0 / best[k], best[0] / best[k]);
-  std::printf("2-job speed-up over 1 job (1 thread): %.2fx; over 1 job with 2 threads: %.2fx\n", best[0] / best[2],
-              best[1] / best[2]);
+    if (!(skip_threads && k == 1))
+      std::printf("%-24s %10.2f %14.1f %9.2fx\n", configs[k].name, best[k], points * 60.0 / best[k], best[0] / best[k]);
+  std::printf("2-job speed-up over 1 job (1 thread): %.2fx", best[0] / best[2]);
+  if (!skip_threads) std::printf("; over 1 job with 2 threads: %.2fx", best[1] / best[2]);
+  std::printf("\n");
   std::printf("tables agree across configurations: %s\n", same ? "yes" : "NO");
   std::printf("load average after: %.2f (this benchmark adds up to 2)\n", load_average());
   std::filesystem::remove_all(tmp);
