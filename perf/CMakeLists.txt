@@ -26,7 +26,7 @@ liftoff_add_perf(perf_reynolds SOURCES perf_reynolds.cpp ARGS --threads 2)
 # Static attitude: pico to convergence vs CML Air's times, nutcracker quasi-static TOV (perf/RESULTS.md).
 liftoff_add_perf(perf_static SOURCES perf_static.cpp)
 # Sweep throughput: points per minute at --jobs 1 and 2 through the liftoff executable (perf/RESULTS.md).
-liftoff_add_perf(perf_sweep SOURCES perf_sweep.cpp)
+liftoff_add_perf(perf_sweep SOURCES perf_sweep.cpp ARGS --skip-threads)  # the 2-thread run (slow with passive waits) only on demand
 target_compile_definitions(perf_sweep PRIVATE LIFTOFF_CLI="$<TARGET_FILE:liftoff_cli>")
 add_dependencies(perf_sweep liftoff_cli)
 # Take-off run: time per start-up step (vs CML's dynamic simulator) and the full hybrid take-off (perf/RESULTS.md).

@@ -3,7 +3,7 @@
 // two OpenMP threads (thread parallelism inside each point, the baseline to beat), and --jobs 2
 // (two worker processes of one thread each). Runs the liftoff executable itself (the worker
 // processes live in apps/cmd_sweep.cpp), each configuration in a fresh folder.
-//   perf_sweep            4 points at 33 x 33 (ctest)
+//   perf_sweep            4 points at 33 x 33 (ctest adds --skip-threads)
 //   perf_sweep --full     8 points (crown 2..30 nm) at 65 x 65
 //   perf_sweep --monte-carlo N [--grid 65]   the study's tolerance run (scripts/study.sh: crown
 //                         normal(15, 2), camber uniform(5, 15), seed 7) with N samples: one sweep
