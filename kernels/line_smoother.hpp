@@ -80,6 +80,58 @@ struct StencilLineSystem {
 /// Most lines of one colour that one work item of ZebraLineSweep relaxes together.
 constexpr int kMaxLineBlock = 16;
 
+/// Fields of a packed line layout (LinePack): a level's coefficients of the lines of one
+/// direction copied, per colour, in the order ZebraLineSweep walks them, plus its scratch.
+enum LinePackField {
+  kPackDiag = 0,  // aP
+  kPackLo,        // along-line lower (x-lines: aW), upper:
+  kPackHi,
+  kPackMinus,     // minus-side line (x-lines: aS), plus-side:
+  kPackPlus,
+  kPackWork,      // the Thomas solve's scratch
+  kPackFivePointFields,
+  kPackMinusLo = kPackFivePointFields,  // nine-point corners (x-lines: aSW, aSE, aNW, aNE)
+  kPackMinusHi,
+  kPackPlusLo,
+  kPackPlusHi,
+  kPackNinePointFields
+};
+
+/// Entries per field that the lines of one colour take in a packed layout: `count` lines of
+/// length n in work items of `block` lines (the last item padded).
+KOKKOS_INLINE_FUNCTION long line_pack_entries(int count, int block, int n) {
+  return static_cast<long>((count + block - 1) / block) * block * n;
+}
+
+/// Copies the coefficients of the lines of one direction into pack(field, e), e = colour offset
+/// (0; colour 1: line_pack_entries of colour 0) + (w n + k) block + m for line 2 (w block + m) +
+/// colour, step k along the line: the lines of a work item sit side by side, step after step.
+template <bool Nine>
+struct LinePack {
+  StencilFields A;
+  View2D pack;
+  int nx = 0, ny = 0, direction = 0, block = 1;
+  long colour1_offset = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    const bool xdir = direction == 0;
+    const int line = xdir ? j : i, k = xdir ? i : j, n = xdir ? nx : ny;
+    const int c = line % 2, L = line / 2;
+    const long e = (c == 0 ? 0 : colour1_offset) +
+                   (static_cast<long>(L / block) * n + k) * block + L % block;
+    pack(kPackDiag, e) = A.aP(i, j);
+    pack(kPackLo, e) = xdir ? A.aW(i, j) : A.aS(i, j);
+    pack(kPackHi, e) = xdir ? A.aE(i, j) : A.aN(i, j);
+    pack(kPackMinus, e) = xdir ? A.aS(i, j) : A.aW(i, j);
+    pack(kPackPlus, e) = xdir ? A.aN(i, j) : A.aE(i, j);
+    if constexpr (Nine) {
+      pack(kPackMinusLo, e) = A.aSW(i, j);
+      pack(kPackMinusHi, e) = xdir ? A.aSE(i, j) : A.aNW(i, j);
+      pack(kPackPlusLo, e) = xdir ? A.aNW(i, j) : A.aSE(i, j);
+      pack(kPackPlusHi, e) = A.aNE(i, j);
+    }
+  }
+};
+
 /// One colour of zebra line relaxation. direction 0: x-lines (line index j, length nx),
 /// direction 1: y-lines (line index i, length ny). colour 0: even lines, 1: odd lines.
 /// Work item w relaxes the `block` lines of this colour 2 (w block) + colour, ... (block <=
@@ -98,6 +150,10 @@ struct ZebraLineSweep {
   int nx = 0, ny = 0, direction = 0, colour = 0;
   int block = 1;  ///< lines per work item, 1 .. MaxBlock
   int count = 0;  ///< lines of this colour
+  /// Optional (block > 1): this direction's LinePack (same block), whose coefficients and
+  /// scratch the work items read instead of the strided fields; pack_offset: this colour's.
+  View2D pack;
+  long pack_offset = 0;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int item, int& bad_line) const {
     if constexpr (MaxBlock == 1) {
@@ -110,7 +166,12 @@ struct ZebraLineSweep {
       // loop needs no per-line tests.
       if (k1 > k0 && 2 * k0 + colour == 0) solve_line(2 * k0++ + colour, bad_line);
       if (k1 > k0 && 2 * (k1 - 1) + colour == nlines - 1) solve_line(2 * --k1 + colour, bad_line);
-      if (k1 > k0) solve_block(2 * k0 + colour, k1 - k0, bad_line);
+      if (k1 > k0) {
+        if (pack.data() != nullptr)
+          solve_block<true>(item, k0, k1 - k0, bad_line);
+        else
+          solve_block<false>(item, k0, k1 - k0, bad_line);
+      }
     }
   }
 
@@ -162,11 +223,16 @@ struct ZebraLineSweep {
     if (info != 0 && line + 1 > bad_line) bad_line = line + 1;
   }
 
-  /// nb (<= MaxBlock) lines line0, line0 + 2, ..., each with both neighbour lines: the
-  /// arithmetic of serial_tridiag_solve and StencilLineSystem, line by line, with the loop over
-  /// the lines innermost. A line whose pivot fails is finished with whatever values result
-  /// (serial_tridiag_solve stops there instead; x is unspecified either way) and reported.
-  KOKKOS_INLINE_FUNCTION void solve_block(const int line0, const int nb, int& bad_line) const {
+  /// nb (<= MaxBlock) lines of colour-line indices k0 .. k0 + nb - 1 of work item `item`, each
+  /// with both neighbour lines: the arithmetic of serial_tridiag_solve and StencilLineSystem,
+  /// line by line, with the loop over the lines innermost. Coefficients and scratch from the
+  /// strided fields or (Packed) from the LinePack. A line whose pivot fails is finished with
+  /// whatever values result (serial_tridiag_solve stops there; x is unspecified either way) and
+  /// reported.
+  template <bool Packed>
+  KOKKOS_INLINE_FUNCTION void solve_block(const int item, const int k0, const int nb,
+                                          int& bad_line) const {
+    const int line0 = 2 * k0 + colour;
     const long s0 = static_cast<long>(x.stride(0)), s1 = static_cast<long>(x.stride(1));
     const bool xdir = direction == 0;
     const long s = xdir ? s0 : s1;    // along the lines
@@ -174,34 +240,56 @@ struct ZebraLineSweep {
     const long step = 2 * off;        // between the lines of the block
     const int n = xdir ? nx : ny;
     const long base = line0 * off;
-    const double* ap = A.aP.data() + base;
-    const double* rhs = A.b.data() + base;
-    const double* alo = (xdir ? A.aW : A.aS).data() + base;
-    const double* ahi = (xdir ? A.aE : A.aN).data() + base;
-    const double* am = (xdir ? A.aS : A.aW).data() + base;   // minus-side line
-    const double* apl = (xdir ? A.aN : A.aE).data() + base;  // plus-side line
+    // coefficient (k, m) at c + k cs + m cm
+    const long cs = Packed ? block : s, cm = Packed ? 1 : step;
+    const double *ap, *alo, *ahi, *am, *apl;
     const double *am_lo = nullptr, *am_hi = nullptr, *ap_lo = nullptr, *ap_hi = nullptr;
-    if constexpr (Nine) {
-      am_lo = A.aSW.data() + base;
-      am_hi = (xdir ? A.aSE : A.aNW).data() + base;
-      ap_lo = (xdir ? A.aNW : A.aSE).data() + base;
-      ap_hi = A.aNE.data() + base;
+    double* wv;
+    if constexpr (Packed) {
+      const long ps = static_cast<long>(pack.stride(0));
+      const double* c = pack.data() + pack_offset + static_cast<long>(item) * block * n +
+                        (k0 - item * block);
+      ap = c + kPackDiag * ps;
+      alo = c + kPackLo * ps;
+      ahi = c + kPackHi * ps;
+      am = c + kPackMinus * ps;
+      apl = c + kPackPlus * ps;
+      if constexpr (Nine) {
+        am_lo = c + kPackMinusLo * ps;
+        am_hi = c + kPackMinusHi * ps;
+        ap_lo = c + kPackPlusLo * ps;
+        ap_hi = c + kPackPlusHi * ps;
+      }
+      wv = const_cast<double*>(c) + kPackWork * ps;
+    } else {
+      ap = A.aP.data() + base;
+      alo = (xdir ? A.aW : A.aS).data() + base;
+      ahi = (xdir ? A.aE : A.aN).data() + base;
+      am = (xdir ? A.aS : A.aW).data() + base;   // minus-side line
+      apl = (xdir ? A.aN : A.aE).data() + base;  // plus-side line
+      if constexpr (Nine) {
+        am_lo = A.aSW.data() + base;
+        am_hi = (xdir ? A.aSE : A.aNW).data() + base;
+        ap_lo = (xdir ? A.aNW : A.aSE).data() + base;
+        ap_hi = A.aNE.data() + base;
+      }
+      wv = work.data() + base;
     }
+    const double* rhs = A.b.data() + base;
     double* xv = x.data() + base;
-    double* wv = work.data() + base;
-    // d(k) of StencilLineSystem at p (both neighbour lines present)
-    auto d = [&](const long p, const bool lo, const bool hi) -> double {
+    // d(k) of StencilLineSystem (both neighbour lines present): grid index p, coefficient c
+    auto d = [&](const long p, const long c, const bool lo, const bool hi) -> double {
       double v = rhs[p];
       const long qm = p - off, qp = p + off;
-      v += am[p] * xv[qm];
+      v += am[c] * xv[qm];
       if constexpr (Nine) {
-        if (lo) v += am_lo[p] * xv[qm - s];
-        if (hi) v += am_hi[p] * xv[qm + s];
+        if (lo) v += am_lo[c] * xv[qm - s];
+        if (hi) v += am_hi[c] * xv[qm + s];
       }
-      v += apl[p] * xv[qp];
+      v += apl[c] * xv[qp];
       if constexpr (Nine) {
-        if (lo) v += ap_lo[p] * xv[qp - s];
-        if (hi) v += ap_hi[p] * xv[qp + s];
+        if (lo) v += ap_lo[c] * xv[qp - s];
+        if (hi) v += ap_hi[c] * xv[qp + s];
       }
       return v;
     };
@@ -210,36 +298,36 @@ struct ZebraLineSweep {
     {
       const bool hi = n > 1;
       for (int m = 0; m < nb; ++m) {
-        const long p = m * step;
-        const double pivot = ap[p];
+        const long p = m * step, c = m * cm;
+        const double pivot = ap[c];
         ok[m] = kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
         const double inv = 1.0 / pivot;
-        gam[m] = hi ? -ahi[p] * inv : 0.0;
-        xk[m] = d(p, false, hi) * inv;
-        wv[p] = gam[m];
+        gam[m] = hi ? -ahi[c] * inv : 0.0;
+        xk[m] = d(p, c, false, hi) * inv;
+        wv[c] = gam[m];
         xv[p] = xk[m];
       }
     }
     for (int k = 1; k < n; ++k) {
-      const long pk = k * s;
+      const long pk = k * s, ck = k * cs;
       const bool hi = k + 1 < n;
       for (int m = 0; m < nb; ++m) {
-        const long p = pk + m * step;
-        const double ak = -alo[p];
-        const double pivot = ap[p] - ak * gam[m];
+        const long p = pk + m * step, c = ck + m * cm;
+        const double ak = -alo[c];
+        const double pivot = ap[c] - ak * gam[m];
         ok[m] = ok[m] && kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
         const double inv = 1.0 / pivot;
-        gam[m] = hi ? -ahi[p] * inv : 0.0;
-        xk[m] = (d(p, true, hi) - ak * xk[m]) * inv;
-        wv[p] = gam[m];
+        gam[m] = hi ? -ahi[c] * inv : 0.0;
+        xk[m] = (d(p, c, true, hi) - ak * xk[m]) * inv;
+        wv[c] = gam[m];
         xv[p] = xk[m];
       }
     }
     for (int k = n - 2; k >= 0; --k) {
-      const long pk = k * s;
+      const long pk = k * s, ck = k * cs;
       for (int m = 0; m < nb; ++m) {
-        const long p = pk + m * step;
-        xk[m] = xv[p] - wv[p] * xk[m];
+        const long p = pk + m * step, c = ck + m * cm;
+        xk[m] = xv[p] - wv[c] * xk[m];
         xv[p] = xk[m];
       }
     }

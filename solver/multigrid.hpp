@@ -85,6 +85,11 @@ class Multigrid {
     int nx = 0, ny = 0;
     int cx = 1, cy = 1;  ///< coarsening to the next level per direction (2: every other line)
     int line_block[2] = {1, 1};  ///< lines per work item of the line smoother: x-lines, y-lines
+    /// Per direction, where its lines are strided in memory and line_block > 1: the LinePack
+    /// of the level's coefficients (kernels/line_smoother.hpp), refreshed per solve, and the
+    /// offset of colour 1 in it. Empty otherwise.
+    View2D pack[2];
+    long pack_colour1[2] = {0, 0};
     StencilFields A;     ///< level 0: the caller's five-point system; coarse: nine-point, owned
     View2D x, r, work, mask;
     ProlongationWeights P;  ///< from the next coarser level to this one (not on the coarsest)
@@ -101,6 +106,7 @@ class Multigrid {
   // relaxation (multigrid_relax.cpp)
   void relax(int l, int sweeps);
   void sweep_direction(int l, int direction);
+  void pack_lines(int l);  ///< copies level l's coefficients into its LinePacks
   // transfer (multigrid_transfer.cpp)
   void coarse_operator(int l);
   void restrict_residual(int l);

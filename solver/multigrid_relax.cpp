@@ -12,11 +12,13 @@ namespace liftoff {
 namespace {
 template <bool Nine, int MaxBlock>
 int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, int nx, int ny,
-                 int direction, int colour, int block) {
+                 int direction, int colour, int block, const View2D& pack, long pack_offset) {
   const int count = zebra_lines_of_colour(direction == 0 ? ny : nx, colour);
   int bad_line = 0;
   if (count <= 0) return bad_line;
   ZebraLineSweep<Nine, MaxBlock> op{A, x, work, nx, ny, direction, colour, block, count};
+  op.pack = pack;
+  op.pack_offset = pack_offset;
   Kokkos::parallel_reduce(
       direction == 0 ? "liftoff::LineSmoother::sweep_x" : "liftoff::LineSmoother::sweep_y",
       RangePolicy(0, zebra_line_blocks(count, block)), op, Kokkos::Max<int>(bad_line));
@@ -25,19 +27,47 @@ int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, in
 
 template <bool Nine>
 int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, int nx, int ny,
-                 int direction, int colour, int block) {
-  return block > 1 ? sweep_colour<Nine, kMaxLineBlock>(A, x, work, nx, ny, direction, colour, block)
-                   : sweep_colour<Nine, 1>(A, x, work, nx, ny, direction, colour, 1);
+                 int direction, int colour, int block, const View2D& pack, long pack_offset) {
+  if (block > 1)
+    return sweep_colour<Nine, kMaxLineBlock>(A, x, work, nx, ny, direction, colour, block, pack,
+                                             pack_offset);
+  return sweep_colour<Nine, 1>(A, x, work, nx, ny, direction, colour, 1, View2D(), 0);
+}
+
+template <bool Nine>
+void pack_direction(const StencilFields& A, const View2D& pack, int nx, int ny, int direction,
+                    int block, long colour1) {
+  Kokkos::parallel_for(direction == 0 ? "liftoff::LineSmoother::pack_x"
+                                      : "liftoff::LineSmoother::pack_y",
+                       MDPolicy2D({0, 0}, {nx, ny}),
+                       LinePack<Nine>{A, pack, nx, ny, direction, block, colour1});
 }
 }  // namespace
+
+void Multigrid::pack_lines(int l) {
+  Level& lev = levels_[l];
+  for (int d = 0; d < 2; ++d) {
+    if (lev.pack[d].data() == nullptr) continue;
+    if (l == 0)
+      pack_direction<false>(lev.A, lev.pack[d], lev.nx, lev.ny, d, lev.line_block[d],
+                            lev.pack_colour1[d]);
+    else
+      pack_direction<true>(lev.A, lev.pack[d], lev.nx, lev.ny, d, lev.line_block[d],
+                           lev.pack_colour1[d]);
+  }
+}
 
 void Multigrid::sweep_direction(int l, int direction) {
   Level& lev = levels_[l];
   const int block = lev.line_block[direction];
+  const View2D& pack = lev.pack[direction];
   for (int colour = 0; colour < 2; ++colour) {
+    const long offset = colour == 0 ? 0 : lev.pack_colour1[direction];
     const int bad_line =
-        l == 0 ? sweep_colour<false>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour, block)
-               : sweep_colour<true>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour, block);
+        l == 0 ? sweep_colour<false>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour,
+                                     block, pack, offset)
+               : sweep_colour<true>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour,
+                                    block, pack, offset);
     if (bad_line > 0) {  // the Max reducer starts from INT_MIN
       throw Error("Multigrid: zero pivot in the tridiagonal solve of " +
                   std::string(direction == 0 ? "x-line j = " : "y-line i = ") +
@@ -62,6 +92,7 @@ MultigridResult Multigrid::relax_only(const Stencil5& A, View2D x, int max_sweep
   Kokkos::fence();
   Kokkos::Timer timer;
   bind_fine(A, x);
+  pack_lines(0);
   MultigridResult res;
   cycle_index_ = 0;
   res.initial_residual = residual(0);

@@ -83,13 +83,24 @@ void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
     }
     // x-lines step along i (stride(0)), y-lines along j (stride(1)); every field of a level
     // shares r's layout (bind_fine checks the caller's). The width keeps >= 4 work items per
-    // thread; any width gives the same bits.
+    // thread; any width gives the same bits. Strided lines relaxed in blocks read a packed
+    // copy of the coefficients (one more copy of the level's stencil and a scratch field).
     for (int d = 0; d < 2; ++d) {
-      const int colour_lines = zebra_lines_of_colour(d == 0 ? ly : lx, 0);
-      const int widest = lev.r.stride(d) != 1 ? kLineBlockStrided : kLineBlockContiguous;
+      const int lines = d == 0 ? ly : lx, length = d == 0 ? lx : ly;
+      const int colour_lines = zebra_lines_of_colour(lines, 0);
+      const bool strided = lev.r.stride(d) != 1;
+      const int widest = strided ? kLineBlockStrided : kLineBlockContiguous;
       const int fit = colour_lines / (4 * ExecSpace().concurrency());
-      lev.line_block[d] = options.line_block > 0 ? options.line_block
-                                                 : std::max(1, std::min(widest, fit));
+      const int block = options.line_block > 0 ? options.line_block
+                                               : std::max(1, std::min(widest, fit));
+      lev.line_block[d] = block;
+      if (block > 1 && lines > 1) {
+        const long e0 = line_pack_entries(colour_lines, block, length);
+        const long e1 = line_pack_entries(zebra_lines_of_colour(lines, 1), block, length);
+        lev.pack[d] = View2D(tag + (d == 0 ? ".pack_x" : ".pack_y"),
+                             l == 0 ? kPackFivePointFields : kPackNinePointFields, e0 + e1);
+        lev.pack_colour1[d] = e0;
+      }
     }
     lev.partial = View1D(tag + ".partial", lx);
     if (l == 0) lev.partial2 = View1D(tag + ".partial2", lx);
@@ -143,6 +154,7 @@ void Multigrid::build_hierarchy() {
   for (int l = 0; l < levels(); ++l) {
     Level& lev = levels_[l];
     const MDPolicy2D all({0, 0}, {lev.nx, lev.ny});
+    pack_lines(l);  // level l's operator is complete (the caller's, or built for l - 1 below)
     if (l == 0)
       Kokkos::parallel_for("liftoff::Multigrid::mask", all, CouplingMask<false>{lev.A, lev.mask});
     else
