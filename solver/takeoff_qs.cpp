@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "solver/error.hpp"
 
@@ -61,6 +62,38 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
     out.sweep.push_back(p);
     return p;
   };
+  // A failed attempt that a retry replaced leaves no row in the sweep.
+  auto drop_failed = [&]() {
+    if (!out.sweep.empty() && !out.sweep.back().eq.converged) out.sweep.pop_back();
+  };
+  auto drop_failed_at = [&](double v) {
+    for (auto it = out.sweep.begin(); it != out.sweep.end(); ++it)
+      if (!it->eq.converged && it->speed_m_s == v) {
+        out.sweep.erase(it);
+        return;
+      }
+  };
+  // From each start in turn until one converges (the last attempt is kept either way).
+  auto solve_from = [&](double v, const std::vector<Attitude>& starts) {
+    TakeoffPoint p;
+    for (size_t k = 0; k < starts.size(); ++k) {
+      if (k > 0) drop_failed();
+      p = solve_at(v, starts[k]);
+      if (p.eq.converged) break;
+    }
+    return p;
+  };
+  // Continuation from `from` to speed v; where the solve fails, halve the way (three times at
+  // most) so that each solve starts from a nearer attitude.
+  std::function<TakeoffPoint(const TakeoffPoint&, double, int)> advance =
+      [&](const TakeoffPoint& from, double v, int depth) {
+        TakeoffPoint p = solve_at(v, from.eq.attitude);
+        if (p.eq.converged || depth >= 3) return p;
+        const TakeoffPoint mid = advance(from, 0.5 * (from.speed_m_s + v), depth + 1);
+        if (!mid.eq.converged) return mid;
+        drop_failed_at(v);
+        return advance(mid, v, depth + 1);
+      };
   auto finish = [&]() {
     std::sort(out.sweep.begin(), out.sweep.end(),
               [](const TakeoffPoint& a, const TakeoffPoint& b) { return a.speed_m_s < b.speed_m_s; });
@@ -107,7 +140,7 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
   bool bracketed = false;
   for (int k = 1; k <= kmax; ++k) {
     const double v = v0 + k * dv;
-    TakeoffPoint p = solve_at(v, prev.eq.attitude);
+    TakeoffPoint p = advance(prev, v, 0);
     if (!p.eq.converged) {
       char b[160];
       std::snprintf(b, sizeof b, "steady solve failed at %.4g m/s: ", v);
@@ -137,7 +170,14 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
     const double w = hi.speed_m_s - lo.speed_m_s;
     // keep the trial inside the bracket, off its ends (bisection fallback)
     if (!(v > lo.speed_m_s + 0.02 * w && v < hi.speed_m_s - 0.02 * w)) v = lo.speed_m_s + 0.5 * w;
-    TakeoffPoint p = solve_at(v, lo.eq.attitude);
+    // from the contact side, else from the flying side, else from the attitude interpolated
+    // between them (near take-off the attitude can change fast with the speed)
+    const double t = (v - lo.speed_m_s) / w;
+    Attitude mix;
+    mix.fly_height_m = (1 - t) * lo.eq.attitude.fly_height_m + t * hi.eq.attitude.fly_height_m;
+    mix.pitch_rad = (1 - t) * lo.eq.attitude.pitch_rad + t * hi.eq.attitude.pitch_rad;
+    mix.roll_rad = (1 - t) * lo.eq.attitude.roll_rad + t * hi.eq.attitude.roll_rad;
+    TakeoffPoint p = solve_from(v, {lo.eq.attitude, hi.eq.attitude, mix});
     if (!p.eq.converged) {
       out.message = "steady solve failed while locating the take-off speed: " + p.eq.message;
       return finish();

@@ -73,8 +73,29 @@ void tov_falls_with_sigma() {
   EXPECT_LT(ts.take_off_fly_height_m, tr.take_off_fly_height_m);
 }
 
+/// The nutcracker-like slider without crown at 65 x 65: near take-off its attitude changes fast
+/// with the speed (pitch 0.5 -> 23 urad between 745 and 900 rpm), and a Newton solve started
+/// from the contact side of the bracket does not converge. The search retries from the flying
+/// side and the interpolated attitude, and continuation halves its step where a solve fails, so
+/// the take-off is found; the rows it keeps are all converged solves.
+void tov_found_where_the_attitude_turns_fast() {
+  Case c = load_case(test::source_path("examples/nutcracker.toml"));
+  c.slider.crown_m = 0.0;
+  c.numerics.grid.nx = c.numerics.grid.ny = 65;
+  c.numerics.grid.x_sections.clear();
+  c.numerics.grid.y_sections.clear();
+  TakeoffOptions o;
+  o.attitude.compute_stiffness = false;
+  const TakeoffResult t = quasi_static_takeoff(c, o);
+  ASSERT_TRUE(t.found) << t.message;
+  const double f0 = c.suspension.preload_N;
+  EXPECT_NEAR(t.at_take_off.loads.contact.force_N / f0, 0.01, 0.002);
+  for (const auto& p : t.sweep) EXPECT_TRUE(p.eq.converged) << "row at " << p.speed_m_s << " m/s";
+}
+
 }  // namespace
 
+TEST(Tov, FoundWhereTheAttitudeTurnsFast) { tov_found_where_the_attitude_turns_fast(); }
 TEST(Tov, TakeOffMeetsTheCriterion) { take_off_meets_the_criterion(); }
 TEST(Tov, FallsWithSigma) { tov_falls_with_sigma(); }
 
