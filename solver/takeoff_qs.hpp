@@ -6,6 +6,10 @@
 // step by a safeguarded secant (Illinois) on ln(F_c / preload) to `speed_tolerance` (relative).
 // The take-off fly height is the spacing at the first point of interest (the read/write element)
 // at that speed; without points of interest, the minimum spacing.
+// A steady solve that fails is retried before the search gives up: while stepping, by halving the
+// step (three times at most); while locating, from the flying end of the bracket and then from
+// the attitude interpolated between its ends (near take-off the attitude can turn fast with the
+// speed). A replaced attempt leaves no row in the sweep.
 #include <functional>
 #include <string>
 #include <vector>
