@@ -346,6 +346,36 @@ KOKKOS_INLINE_FUNCTION int zebra_line_blocks(int count, int block) {
 /// Number of lines of one colour among nlines.
 inline int zebra_lines_of_colour(int nlines, int colour) { return (nlines - colour + 1) / 2; }
 
+/// `sweeps` alternating zebra sweeps (x-lines even, odd, then y-lines even, odd) of a small
+/// level in one work item: the colours in the order of separate ZebraLineSweep launches, each
+/// line as ZebraLineSweep<Nine, 1> solves it, so the result is the same bits; one launch instead
+/// of 4 per sweep (on the coarsest level 80 per cycle, each a fork and join of every thread).
+/// Reduces (max) 0 or, for the first colour with a zero pivot, its largest failing line + 1 +
+/// direction * kSerialRelaxDirection; later sweeps are then skipped.
+constexpr int kSerialRelaxDirection = 1 << 28;
+template <bool Nine>
+struct ZebraRelaxSerial {
+  StencilFields A;
+  View2D x, work;
+  int nx = 0, ny = 0, sweeps = 1;
+  KOKKOS_INLINE_FUNCTION void operator()(const int, int& failure) const {
+    for (int sweep = 0; sweep < sweeps; ++sweep)
+      for (int direction = 0; direction < 2; ++direction)
+        for (int colour = 0; colour < 2; ++colour) {
+          ZebraLineSweep<Nine, 1> op{A, x, work, nx, ny, direction, colour};
+          const int count = ((direction == 0 ? ny : nx) - colour + 1) / 2;  // zebra_lines_of_colour
+          int bad_line = 0;
+          for (int k = 0; k < count; ++k) op(k, bad_line);
+          if (bad_line > 0) {
+            const int code = bad_line + direction * kSerialRelaxDirection;
+            if (code > failure) failure = code;
+            return;
+          }
+        }
+  }
+};
+
+
 /// q = A e (the operator without its right-hand side) at node (i, j).
 template <bool Nine>
 KOKKOS_INLINE_FUNCTION double apply_operator(const StencilFields& A, const View2D& e, int nx,

@@ -107,6 +107,7 @@ class Multigrid {
   void relax(int l, int sweeps);
   void sweep_direction(int l, int direction);
   void pack_lines(int l);  ///< copies level l's coefficients into its LinePacks
+  [[noreturn]] void throw_zero_pivot(int l, int direction, int line) const;
   // transfer (multigrid_transfer.cpp)
   void coarse_operator(int l);
   void restrict_residual(int l);

@@ -10,6 +10,10 @@
 namespace liftoff {
 
 namespace {
+// Levels with at most this many nodes relax in one single-thread launch per relax() call
+// (ZebraRelaxSerial): fork/join costs more than the work there.
+constexpr long kSerialRelaxCells = 4096;
+
 template <bool Nine, int MaxBlock>
 int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, int nx, int ny,
                  int direction, int colour, int block, const View2D& pack, long pack_offset) {
@@ -68,18 +72,38 @@ void Multigrid::sweep_direction(int l, int direction) {
                                      block, pack, offset)
                : sweep_colour<true>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour,
                                     block, pack, offset);
-    if (bad_line > 0) {  // the Max reducer starts from INT_MIN
-      throw Error("Multigrid: zero pivot in the tridiagonal solve of " +
-                  std::string(direction == 0 ? "x-line j = " : "y-line i = ") +
-                  std::to_string(bad_line - 1) + " on level " + std::to_string(l) + " (" +
-                  std::to_string(lev.nx) + " x " + std::to_string(lev.ny) + ") in cycle " +
-                  std::to_string(cycle_index_));
-    }
+    if (bad_line > 0) throw_zero_pivot(l, direction, bad_line - 1);  // Max starts from INT_MIN
   }
+}
+
+void Multigrid::throw_zero_pivot(int l, int direction, int line) const {
+  const Level& lev = levels_[l];
+  throw Error("Multigrid: zero pivot in the tridiagonal solve of " +
+              std::string(direction == 0 ? "x-line j = " : "y-line i = ") + std::to_string(line) +
+              " on level " + std::to_string(l) + " (" + std::to_string(lev.nx) + " x " +
+              std::to_string(lev.ny) + ") in cycle " + std::to_string(cycle_index_));
 }
 
 void Multigrid::relax(int l, int sweeps) {
   ProfileRegion region("liftoff::Multigrid::relax");
+  Level& lev = levels_[l];
+  if (sweeps > 0 && static_cast<long>(lev.nx) * lev.ny <= kSerialRelaxCells) {
+    int failure = 0;
+    const RangePolicy one(0, 1);
+    if (l == 0)
+      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one,
+                              ZebraRelaxSerial<false>{lev.A, lev.x, lev.work, lev.nx, lev.ny, sweeps},
+                              Kokkos::Max<int>(failure));
+    else
+      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one,
+                              ZebraRelaxSerial<true>{lev.A, lev.x, lev.work, lev.nx, lev.ny, sweeps},
+                              Kokkos::Max<int>(failure));
+    if (failure > 0) {
+      const int direction = failure >= kSerialRelaxDirection ? 1 : 0;
+      throw_zero_pivot(l, direction, failure - direction * kSerialRelaxDirection - 1);
+    }
+    return;
+  }
   for (int s = 0; s < sweeps; ++s) {
     sweep_direction(l, 0);
     sweep_direction(l, 1);

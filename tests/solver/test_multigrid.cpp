@@ -258,9 +258,10 @@ void solution_bits_checksum() {
 // relaxes together) changes only the order of memory accesses: every width gives the bits of
 // width 1, on the five-point fine level and the nine-point coarse levels, in both directions, on
 // line counts that are not multiples of the width; and a zero pivot on a line inside a block is
-// reported on that line.
+// reported on that line. (161 x 110: levels 0 and 1 are above the size that Multigrid relaxes
+// in one single-thread launch, so the cycles run the blocked sweeps on both kinds of level.)
 void line_block_widths_give_identical_bits() {
-  const int nx = 71, ny = 54;
+  const int nx = 161, ny = 110;
   Stencil5 A;
   test::build_model_problem(model(nx, ny, 30.0, 3.0), A);
   HostView2D ref_cycle, ref_relax;
