@@ -332,6 +332,9 @@ void AttitudeSolver::set_reynolds_tolerance(double tolerance, bool quadratic_sto
 
 void AttitudeSolver::set_pressure(ConstView2D P) { Kokkos::deep_copy(impl_->P, P); }
 
+void AttitudeSolver::set_max_iterations(int n) { impl_->opt.max_iterations = std::max(1, n); }
+int AttitudeSolver::max_iterations() const { return impl_->opt.max_iterations; }
+
 void AttitudeSolver::set_warm_start(ConstView2D P) {
   Kokkos::deep_copy(impl_->P, P);
   Kokkos::deep_copy(impl_->P_base, P);

@@ -131,6 +131,9 @@ class AttitudeSolver {
   void set_reynolds_tolerance(double tolerance, bool quadratic_stop = false);
   /// Sets the current pressure (the warm start of the next solve); P is (nx, ny), p / p_a.
   void set_pressure(ConstView2D P);
+  /// Newton iteration limit of the next solves (AttitudeOptions::max_iterations).
+  void set_max_iterations(int n);
+  int max_iterations() const;
   /// Sets the pressure that the next solve() starts from (P is (nx, ny), p / p_a).
   void set_warm_start(ConstView2D P);
   /// Reynolds solves and their nonlinear iterations so far (all evaluations).

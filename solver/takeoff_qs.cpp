@@ -73,12 +73,22 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
         return;
       }
   };
+  // Attempts that a retry can replace get fewer Newton iterations than the last one (a solve
+  // from a good continuation start converges in a handful; one that has not in 20 rarely does).
+  const int full_iterations = solver.max_iterations();
+  const int retry_iterations = std::min(full_iterations, 20);
+  auto attempt = [&](double v, const Attitude& start, bool last) {
+    solver.set_max_iterations(last ? full_iterations : retry_iterations);
+    TakeoffPoint p = solve_at(v, start);
+    solver.set_max_iterations(full_iterations);
+    return p;
+  };
   // From each start in turn until one converges (the last attempt is kept either way).
   auto solve_from = [&](double v, const std::vector<Attitude>& starts) {
     TakeoffPoint p;
     for (size_t k = 0; k < starts.size(); ++k) {
       if (k > 0) drop_failed();
-      p = solve_at(v, starts[k]);
+      p = attempt(v, starts[k], k + 1 == starts.size());
       if (p.eq.converged) break;
     }
     return p;
@@ -87,7 +97,7 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
   // most) so that each solve starts from a nearer attitude.
   std::function<TakeoffPoint(const TakeoffPoint&, double, int)> advance =
       [&](const TakeoffPoint& from, double v, int depth) {
-        TakeoffPoint p = solve_at(v, from.eq.attitude);
+        TakeoffPoint p = attempt(v, from.eq.attitude, depth >= 3);
         if (p.eq.converged || depth >= 3) return p;
         const TakeoffPoint mid = advance(from, 0.5 * (from.speed_m_s + v), depth + 1);
         if (!mid.eq.converged) return mid;
