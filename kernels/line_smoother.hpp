@@ -362,8 +362,9 @@ struct ZebraRelaxSerial {
     for (int sweep = 0; sweep < sweeps; ++sweep)
       for (int direction = 0; direction < 2; ++direction)
         for (int colour = 0; colour < 2; ++colour) {
-          ZebraLineSweep<Nine, 1> op{A, x, work, nx, ny, direction, colour};
           const int count = ((direction == 0 ? ny : nx) - colour + 1) / 2;  // zebra_lines_of_colour
+          const ZebraLineSweep<Nine, 1> op{A,     x, work,  nx,       ny, direction,
+                                           colour, 1, count, View2D(), 0};
           int bad_line = 0;
           for (int k = 0; k < count; ++k) op(k, bad_line);
           if (bad_line > 0) {

@@ -20,9 +20,8 @@ int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, in
   const int count = zebra_lines_of_colour(direction == 0 ? ny : nx, colour);
   int bad_line = 0;
   if (count <= 0) return bad_line;
-  ZebraLineSweep<Nine, MaxBlock> op{A, x, work, nx, ny, direction, colour, block, count};
-  op.pack = pack;
-  op.pack_offset = pack_offset;
+  const ZebraLineSweep<Nine, MaxBlock> op{A,     x,     work,  nx,   ny,         direction,
+                                           colour, block, count, pack, pack_offset};
   Kokkos::parallel_reduce(
       direction == 0 ? "liftoff::LineSmoother::sweep_x" : "liftoff::LineSmoother::sweep_y",
       RangePolicy(0, zebra_line_blocks(count, block)), op, Kokkos::Max<int>(bad_line));
