@@ -3,9 +3,12 @@
 // Parameter studies (docs/sweep.md): each point is one take-off computation (solver/sweep.hpp:
 // compute_sweep_point); the table DIR/sweep.csv + DIR/sweep.json is rewritten as each point ends
 // and a rerun resumes it. Points run in this process (--jobs 1), in worker processes (--jobs N:
-// this executable re-run through posix_spawn with the hidden `sweep-point` subcommand; no fork()
+// this executable started once per worker through posix_spawn with the hidden `sweep-point --serve`
+// subcommand, each serving many points over a pipe; no fork()
 // after Kokkos/OpenMP started), or over MPI ranks (mpirun -np N, when built with MPI).
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +21,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -51,7 +55,7 @@ struct SweepOptions {
 
 struct PointOptions {
   std::string case_file, result_file;
-  bool dynamic = false;
+  bool dynamic = false, serve = false;
   int steps = 12;
   double criterion = 0.01, max_speed = 0.0;
 };
@@ -82,8 +86,71 @@ void report(const SweepRun& run, const SweepPointResult& r, int done, int total)
 
 // ---------------------------------------------------------------- worker processes
 
-/// Runs the pending points in up to `jobs` worker processes at a time, each computing one point
-/// from a case file in DIR/work/ and writing its result JSON there.
+/// A worker process (`liftoff sweep-point --serve`): it reads "CASE<TAB>RESULT" lines on its
+/// standard input, computes each point, writes its result JSON and answers "done" on fd 3. One
+/// worker serves many points, so a point does not pay for a process start (about 0.07 s of
+/// dynamic loading here) and the solver set-up of a fresh process.
+struct Worker {
+  pid_t pid = -1;
+  int to = -1, from = -1;  // task pipe (our end) and answer pipe (our end)
+  int point = -1;          // the point it computes, -1 when idle
+  std::string buffer;      // answer text not yet consumed
+  std::string log;
+};
+
+/// Starts a worker; false (with `why`) if the process or its pipes cannot be made.
+bool start_worker(Worker& w, const std::vector<std::string>& args, char* const* envp, std::string& why) {
+  int task[2], answer[2];
+  if (pipe2(task, O_CLOEXEC) != 0) {
+    why = std::string("pipe: ") + std::strerror(errno);
+    return false;
+  }
+  if (pipe2(answer, O_CLOEXEC) != 0) {
+    why = std::string("pipe: ") + std::strerror(errno);
+    close(task[0]);
+    close(task[1]);
+    return false;
+  }
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& x : a) argv.push_back(x.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, task[0], 0);
+  posix_spawn_file_actions_adddup2(&fa, answer[1], 3);
+  posix_spawn_file_actions_addopen(&fa, 1, w.log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), envp);
+  posix_spawn_file_actions_destroy(&fa);
+  close(task[0]);
+  close(answer[1]);
+  if (rc != 0) {
+    why = std::string("cannot start a worker process: ") + std::strerror(rc);
+    close(task[1]);
+    close(answer[0]);
+    return false;
+  }
+  w.pid = pid;
+  w.to = task[1];
+  w.from = answer[0];
+  w.point = -1;
+  w.buffer.clear();
+  return true;
+}
+
+/// The last non-empty line of a file (a worker's log: why it stopped).
+std::string last_line(const std::string& path) {
+  std::ifstream lf(path);
+  std::string line, tail;
+  while (std::getline(lf, line))
+    if (!line.empty()) tail = line;
+  return tail;
+}
+
+/// Runs the pending points on `jobs` worker processes, each computing one point at a time from
+/// a case file in DIR/work/ and writing its result JSON there; a worker that dies is replaced.
 void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
   const std::string work = run.dir() + "/work";
   std::filesystem::create_directories(work);
@@ -99,11 +166,17 @@ void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
   for (auto& s : env) envp.push_back(s.data());
   envp.push_back(nullptr);
   std::printf("%d worker processes, %d OpenMP thread%s each\n", jobs, threads, threads == 1 ? "" : "s");
+  std::vector<std::string> args = {"liftoff", "sweep-point", "--serve", "--criterion", g17(o.criterion),
+                                   "--steps", std::to_string(o.steps), "--max-speed", g17(o.max_speed)};
+  if (o.dynamic) args.push_back("--dynamic");
+  // A worker that dies must not take this process with it through a write to its pipe.
+  struct sigaction ignore {}, old {};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &old);
 
   const std::vector<int> pending = run.pending();
   const int total = static_cast<int>(run.points().size());
   int done = total - static_cast<int>(pending.size());
-  std::map<pid_t, int> running;
   std::map<int, std::chrono::steady_clock::time_point> started;
   size_t next = 0;
   auto file = [&](int i, const char* ext) { return work + "/point_" + std::to_string(i) + ext; };
@@ -119,48 +192,23 @@ void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
     run.record(r);
     report(run, r, ++done, total);
   };
-  while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
-      const int i = pending[next++];
-      started[i] = std::chrono::steady_clock::now();
-      Case c;
-      try {
-        c = run.case_for(i);
-      } catch (const std::exception& e) {
-        finish(failed(i, e.what()));
-        continue;
-      }
-      write_file_atomic(file(i, ".toml"), write_case_toml(c));
-      std::filesystem::remove(file(i, ".json"));
-      std::vector<std::string> args = {"liftoff", "sweep-point", file(i, ".toml"), file(i, ".json"),
-                                       "--criterion", g17(o.criterion), "--steps", std::to_string(o.steps),
-                                       "--max-speed", g17(o.max_speed)};
-      if (o.dynamic) args.push_back("--dynamic");
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      const std::string log = file(i, ".log");
-      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), envp.data());
-      posix_spawn_file_actions_destroy(&fa);
-      if (rc != 0) {
-        finish(failed(i, std::string("cannot start a worker process: ") + std::strerror(rc)));
-        continue;
-      }
-      running[pid] = i;
+  bool lost_point = false;
+  std::vector<Worker> workers(jobs);
+  for (int k = 0; k < jobs; ++k) workers[k].log = work + "/worker_" + std::to_string(k) + ".log";
+  auto stop = [&](Worker& w) {
+    if (w.to >= 0) close(w.to);
+    if (w.from >= 0) close(w.from);
+    w.to = w.from = -1;
+    if (w.pid > 0) {
+      int st = 0;
+      waitpid(w.pid, &st, 0);
     }
-    if (running.empty()) continue;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw Error(std::string("waitpid: ") + std::strerror(errno));
-    auto it = running.find(pid);
-    if (it == running.end()) continue;  // not one of ours
-    const int i = it->second;
-    running.erase(it);
+    w.pid = -1;
+  };
+  // The result of w's point, read from its JSON (or a failure naming what the worker said).
+  auto collect = [&](Worker& w, const std::string& why_gone) {
+    const int i = w.point;
+    w.point = -1;
     SweepPointResult r;
     bool have = false;
     try {
@@ -176,26 +224,92 @@ void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
       have = false;
     }
     if (!have) {
-      std::string tail;
-      {
-        std::ifstream lf(file(i, ".log"));
-        std::string line;
-        while (std::getline(lf, line))
-          if (!line.empty()) tail = line;
-      }
-      std::string why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
-                                            : "exit status " + std::to_string(WEXITSTATUS(status));
-      r = failed(i, "the worker process ended without a result (" + why + ")" +
+      lost_point = true;
+      const std::string tail = last_line(w.log);
+      r = failed(i, "the worker process ended without a result (" + why_gone + ")" +
                         (tail.empty() ? std::string() : ": " + tail));
     }
     finish(r);
     if (have) {
       std::filesystem::remove(file(i, ".toml"));
       std::filesystem::remove(file(i, ".json"));
-      std::filesystem::remove(file(i, ".log"));
+    }
+  };
+  // Hands the next pending point to an idle worker (starting the worker if needed).
+  auto assign = [&](Worker& w) {
+    while (next < pending.size()) {
+      const int i = pending[next++];
+      started[i] = std::chrono::steady_clock::now();
+      Case c;
+      try {
+        c = run.case_for(i);
+      } catch (const std::exception& e) {
+        finish(failed(i, e.what()));
+        continue;
+      }
+      write_file_atomic(file(i, ".toml"), write_case_toml(c));
+      std::filesystem::remove(file(i, ".json"));
+      std::string why;
+      if (w.pid <= 0 && !start_worker(w, args, envp.data(), why)) {
+        finish(failed(i, why));
+        continue;
+      }
+      const std::string line = file(i, ".toml") + "\t" + file(i, ".json") + "\n";
+      w.point = i;
+      if (write(w.to, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+        stop(w);  // the worker is gone: record the point as failed, start another for the next
+        collect(w, "it could not take the point");
+        continue;
+      }
+      return;
+    }
+  };
+  for (Worker& w : workers) assign(w);
+  for (;;) {
+    std::vector<pollfd> fds;
+    std::vector<int> owner;
+    for (int k = 0; k < jobs; ++k)
+      if (workers[k].point >= 0) {
+        fds.push_back({workers[k].from, POLLIN, 0});
+        owner.push_back(k);
+      }
+    if (fds.empty()) break;
+    if (poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw Error(std::string("poll: ") + std::strerror(errno));
+    }
+    for (size_t f = 0; f < fds.size(); ++f) {
+      if (!(fds[f].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      Worker& w = workers[owner[f]];
+      char buf[256];
+      const ssize_t n = read(w.from, buf, sizeof buf);
+      if (n > 0) {
+        w.buffer.append(buf, static_cast<size_t>(n));
+        if (w.buffer.find('\n') == std::string::npos) continue;
+        w.buffer.clear();
+        collect(w, "");
+        assign(w);
+        continue;
+      }
+      // The answer pipe closed: the worker is gone.
+      int st = 0;
+      close(w.to);
+      close(w.from);
+      w.to = w.from = -1;
+      waitpid(w.pid, &st, 0);
+      w.pid = -1;
+      const std::string why = WIFSIGNALED(st) ? "killed by signal " + std::to_string(WTERMSIG(st))
+                                              : "exit status " + std::to_string(WEXITSTATUS(st));
+      collect(w, why);
+      assign(w);
     }
   }
+  for (Worker& w : workers) stop(w);
+  sigaction(SIGPIPE, &old, nullptr);
   std::error_code ec;
+  if (!lost_point) {  // the workers' logs matter only where a point was lost with its worker
+    for (Worker& w : workers) std::filesystem::remove(w.log, ec);
+  }
   std::filesystem::remove(work, ec);  // only when empty: failed points keep their case and log
 }
 
@@ -593,8 +707,10 @@ Command add_sweep_point(CLI::App& app) {
   auto opt = std::make_shared<PointOptions>();
   CLI::App* sub = app.add_subcommand("sweep-point", "one point of a sweep (used by sweep --jobs)");
   sub->group("");  // hidden
-  sub->add_option("case", opt->case_file, "the point's case (TOML)")->required();
-  sub->add_option("result", opt->result_file, "where to write the result JSON")->required();
+  sub->add_option("case", opt->case_file, "the point's case (TOML)");
+  sub->add_option("result", opt->result_file, "where to write the result JSON");
+  sub->add_flag("--serve", opt->serve,
+                "serve points: read 'CASE<TAB>RESULT' lines on stdin, answer 'done' on fd 3");
   sub->add_flag("--dynamic", opt->dynamic, "hybrid dynamic take-off");
   sub->add_option("--criterion", opt->criterion, "");
   sub->add_option("--steps", opt->steps, "");
@@ -605,14 +721,31 @@ Command add_sweep_point(CLI::App& app) {
     spec.criterion = opt->criterion;
     spec.steps = opt->steps;
     spec.max_speed_m_s = opt->max_speed;
-    SweepPointResult r;
-    try {
-      r = compute_sweep_point(read_case_toml(opt->case_file), spec);
-    } catch (const std::exception& e) {
-      r.status = "failed";
-      r.message = e.what();
+    auto one = [&](const std::string& case_file, const std::string& result_file) {
+      SweepPointResult r;
+      try {
+        r = compute_sweep_point(read_case_toml(case_file), spec);
+      } catch (const std::exception& e) {
+        r.status = "failed";
+        r.message = e.what();
+      }
+      write_file_atomic(result_file, point_result_json(r).dump() + "\n");
+    };
+    if (!opt->serve) {
+      if (opt->case_file.empty() || opt->result_file.empty())
+        throw InputError("", 0, "sweep-point", "needs CASE and RESULT (or --serve)");
+      one(opt->case_file, opt->result_file);
+      return 0;
     }
-    write_file_atomic(opt->result_file, point_result_json(r).dump() + "\n");
+    std::string line;
+    while (std::getline(std::cin, line)) {
+      const size_t tab = line.find('\t');
+      if (tab == std::string::npos) continue;
+      one(line.substr(0, tab), line.substr(tab + 1));
+      std::fflush(stdout);
+      static const char kDone[] = "done\n";
+      if (write(3, kDone, sizeof kDone - 1) != static_cast<ssize_t>(sizeof kDone - 1)) return 1;
+    }
     return 0;
   };
   return {sub, run};
