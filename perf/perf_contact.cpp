@@ -1,13 +1,15 @@
 // perf_contact: cells per second of the contact table kernel (force/moment reduction and the
 // per-cell pressure field) against, in the same run, (a) a kernel doing the CEB integral by
 // quadrature in every cell and (b) a plain copy of the spacing field (the memory-bound limit).
-// Default 257^2 (ctest); --full adds 1025^2. Fence before every timer read.
+// Default 257^2 (ctest); --full adds 1025^2; --sizes a,b,c replaces both. Fence before every timer read.
 #include <Kokkos_Core.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -192,8 +194,16 @@ Result run(const AsperityContact& model, int n, const Contact& c, bool all_in_co
 
 int main(int argc, char** argv) {
   bool full = false;
-  for (int i = 1; i < argc; ++i)
+  std::vector<int> sizes_arg;  // --sizes a,b,c (perf/gpu-check.sh)
+  for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--full") == 0) full = true;
+    if (std::strcmp(argv[i], "--sizes") == 0 && i + 1 < argc) {
+      std::stringstream ss(argv[++i]);
+      std::string item;
+      while (std::getline(ss, item, ','))
+        if (std::atoi(item.c_str()) >= 3) sizes_arg.push_back(std::atoi(item.c_str()));
+    }
+  }
   Kokkos::initialize(argc, argv);
   // Two CEB parameter sets: Y = 15 GPa (omega_c/sigma ~ 0.8: the elastic integral spans a
   // short range, the cheapest case for per-cell quadrature) and Y = 1e12 Pa as in the public
@@ -218,6 +228,7 @@ int main(int argc, char** argv) {
                 model.accuracy_target(), build_s);
     std::vector<int> sizes{257};
     if (full) sizes.push_back(1025);
+    if (!sizes_arg.empty()) sizes = sizes_arg;
     for (int n : sizes)
       for (bool all : {true, false}) {
         const Result r = run(model, n, c, all);

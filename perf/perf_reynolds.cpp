@@ -104,6 +104,10 @@ void run_size(const Case& c, const Args& args, int n) {
               n, st.seconds, st.linear_seconds, st.iterations, st.linear_cycles,
               1e3 * st.linear_seconds / st.linear_cycles,
               cells * st.linear_cycles / st.linear_seconds, st.direct_fallbacks, st.converged);
+  // the answer, for comparisons across builds (perf/gpu-check.sh)
+  const AirForces af = reduce_air_forces(geo.g, c.air.ambient_pressure_Pa, P, 0.5 * geo.g.length_m,
+                                         0.5 * geo.g.width_m);
+  std::printf("steady %d^2 air force %.12e N, pitch moment %.12e N m\n", n, af.force_N, af.pitch_moment_Nm);
   if (n <= args.eigen_max) {
     ReynoldsOptions od;
     od.linear_solver = LinearSolverKind::Direct;
