@@ -15,9 +15,11 @@
 // Convergence: CML's measure |r_F| + |r_p| + |r_r| <= tolerance.
 //
 // Method: Newton in scaled unknowns (nm, urad, urad) with a forward-difference Jacobian (each
-// perturbed Reynolds solve warm-started from the current pressure), a backtracking line search
-// on the residual 2-norm, and a step limit that keeps the minimum spacing above a floor. The
-// Jacobian at the converged attitude gives the air-bearing stiffness matrix.
+// perturbed pressure the linearised response from the current one: one Newton step of Reynolds,
+// ReynoldsSolver::linearized_steady), a backtracking line search on the residual 2-norm, and a
+// step limit that keeps the minimum spacing above a floor. The stiffness matrix at the converged
+// attitude: central differences of linearised responses (one-sided full solves in hard contact
+// or next to the floor).
 #include <array>
 #include <functional>
 #include <memory>
