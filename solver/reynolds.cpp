@@ -368,21 +368,15 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     // Newton step is a descent direction; the norm is summed deterministically)
     double rt = 0.0, dmax = 0.0;
     bool accepted = false, small = false;
-    if (single_step) {  // the linearised response: take the (positivity-limited) step as it is
-      Kokkos::parallel_reduce("liftoff::Reynolds::update", pol, ReynoldsUpdate{P, dP, Pt, alpha},
-                              Kokkos::Max<double>(dmax));
-      Kokkos::deep_copy(P, Pt);
-      int bad = 0;
-      Kokkos::parallel_reduce("liftoff::Reynolds::check_pressure", pol, ReynoldsBadCount{P}, bad);
-      if (bad > 0) fail_at_bad_node(P, it, "non-positive or non-finite pressure");
-      st.update_history.push_back(dmax / pmax);
-      st.converged = true;
-      break;
-    }
     for (int k = 0; k <= opt_.max_backtracks; ++k) {
       dmax = 0.0;
       Kokkos::parallel_reduce("liftoff::Reynolds::update", pol, ReynoldsUpdate{P, dP, Pt, alpha},
                               Kokkos::Max<double>(dmax));
+      if (single_step) {  // the linearised response: the (positivity-limited) step as it is,
+        small = accepted = true;  // taken as converged like a quadratic stop (rt: the residual
+        rt = r;                   // before the step)
+        break;
+      }
       small = alpha == 1.0 && (dmax <= opt_.tolerance * pmax ||
                                (quadratic_stop_ && dmax * dmax <= opt_.tolerance * pmax * pmax));
       if (small && quadratic_stop_) {  // converged: the take-off's steps skip the last residual
