@@ -195,15 +195,15 @@ void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
   bool lost_point = false;
   std::vector<Worker> workers(jobs);
   for (int k = 0; k < jobs; ++k) workers[k].log = work + "/worker_" + std::to_string(k) + ".log";
+  // Closes w's pipes and waits for it; returns its wait status.
   auto stop = [&](Worker& w) {
     if (w.to >= 0) close(w.to);
     if (w.from >= 0) close(w.from);
     w.to = w.from = -1;
-    if (w.pid > 0) {
-      int st = 0;
-      waitpid(w.pid, &st, 0);
-    }
+    int st = 0;
+    if (w.pid > 0) waitpid(w.pid, &st, 0);
     w.pid = -1;
+    return st;
   };
   // The result of w's point, read from its JSON (or a failure naming what the worker said).
   auto collect = [&](Worker& w, const std::string& why_gone) {
@@ -292,12 +292,7 @@ void run_with_workers(SweepRun& run, const SweepOptions& o, int jobs) {
         continue;
       }
       // The answer pipe closed: the worker is gone.
-      int st = 0;
-      close(w.to);
-      close(w.from);
-      w.to = w.from = -1;
-      waitpid(w.pid, &st, 0);
-      w.pid = -1;
+      const int st = stop(w);
       const std::string why = WIFSIGNALED(st) ? "killed by signal " + std::to_string(WTERMSIG(st))
                                               : "exit status " + std::to_string(WEXITSTATUS(st));
       collect(w, why);
