@@ -63,9 +63,6 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
     return p;
   };
   // A failed attempt that a retry replaced leaves no row in the sweep.
-  auto drop_failed = [&]() {
-    if (!out.sweep.empty() && !out.sweep.back().eq.converged) out.sweep.pop_back();
-  };
   auto drop_failed_at = [&](double v) {
     for (auto it = out.sweep.begin(); it != out.sweep.end(); ++it)
       if (!it->eq.converged && it->speed_m_s == v) {
@@ -87,7 +84,7 @@ TakeoffResult quasi_static_takeoff(const Case& c, const TakeoffOptions& opt) {
   auto solve_from = [&](double v, const std::vector<Attitude>& starts) {
     TakeoffPoint p;
     for (size_t k = 0; k < starts.size(); ++k) {
-      if (k > 0) drop_failed();
+      if (k > 0) drop_failed_at(v);
       p = attempt(v, starts[k], k + 1 == starts.size());
       if (p.eq.converged) break;
     }
