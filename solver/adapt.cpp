@@ -248,6 +248,73 @@ void add_cost(EquilibriumResult& to, const EquilibriumResult& stage) {
 
 }  // namespace
 
+namespace {
+
+/// One operating point with grid adaptation (see fly_operating_points): on the first point the
+/// case's grid is set up here, on later points the solver's last grid is the one adapted.
+EquilibriumResult solve_adapted(const Case& c, AttitudeSolver& solver, bool first,
+                                const OperatingPoint& op, const Attitude& start,
+                                const AttitudeOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EquilibriumResult cost;
+  auto note = [&](const std::string& s) {
+    cost.log.push_back(s);
+    if (opt.log) opt.log(s);
+  };
+  // Folds the adaptation's log and cost into the final result.
+  auto with_cost = [&](EquilibriumResult r) {
+    r.log.insert(r.log.begin(), cost.log.begin(), cost.log.end());
+    r.iterations += cost.iterations;
+    r.reynolds_solves += cost.reynolds_solves;
+    r.linearized_solves += cost.linearized_solves;
+    return r;
+  };
+  // Stage 0: a Reynolds solve at the start attitude on the case's (or the last) grid.
+  const Grid g0 = first ? make_grid(c.slider, c.numerics.grid) : solver.grid();
+  AttitudeOptions quiet = opt;
+  quiet.compute_stiffness = false;
+  if (first)
+    solver.setup(c, g0, op, quiet);
+  else
+    solver.set_operating_point(op);
+  const long before = solver.reynolds_solve_count();
+  try {
+    solver.evaluate(start);
+  } catch (const InputError&) {
+    throw;
+  } catch (const Error& e) {
+    // No pressure to adapt to: solve on this grid (solve() lifts a start below the floor).
+    note(std::string("no grid adaptation: the Reynolds solve at the start attitude failed (") + e.what() + ")");
+    solver.setup(c, g0, op, opt);
+    EquilibriumResult r = solver.solve(start);
+    r.log.insert(r.log.begin(), cost.log.begin(), cost.log.end());
+    return r;
+  }
+  cost.reynolds_solves += static_cast<int>(solver.reynolds_solve_count() - before);
+  HostView2D P0 = host_copy(solver.pressure());
+  const Grid g1 = adapt_grid(g0, c.numerics.grid, P0, solver.clearance().h_recess_cv);
+  note("grid adapted to the pressure at the start attitude");
+  // Stage 1: the approximate equilibrium on the first adapted grid.
+  AttitudeOptions loose = quiet;
+  loose.tolerance = std::max(kLooseTolerance, opt.tolerance);
+  setup_on(solver, c, g0, P0, g1, op, loose);
+  const EquilibriumResult r1 = solver.solve(start);
+  add_cost(cost, r1);
+  const Attitude start2 = r1.converged ? r1.attitude : start;
+  HostView2D P1 = host_copy(solver.pressure());
+  const Grid g2 = adapt_grid(g1, c.numerics.grid, P1, solver.clearance().h_recess_cv);
+  note(std::string("grid adapted again at the ") +
+       (r1.converged ? "approximate equilibrium" : "last attitude (the loose solve did not converge)"));
+  // Stage 2: the equilibrium on the final grid.
+  setup_on(solver, c, g1, P1, g2, op, opt);
+  EquilibriumResult r = with_cost(solver.solve(start2));
+  r.grid_adaptations = 2;
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace
+
 std::vector<EquilibriumResult> fly_operating_points(const Case& c, AttitudeSolver& solver,
                                                     const AttitudeOptions& opt,
                                                     const FlyPointFn& on_point) {
@@ -257,68 +324,14 @@ std::vector<EquilibriumResult> fly_operating_points(const Case& c, AttitudeSolve
   for (size_t k = 0; k < ops.size(); ++k) {
     const bool adapt = c.numerics.grid.adapt == 2 || (c.numerics.grid.adapt == 1 && k == 0);
     EquilibriumResult r;
-    if (!adapt) {
+    if (adapt) {
+      r = solve_adapted(c, solver, k == 0, ops[k], start, opt);
+    } else {
       if (k == 0)
         solver.setup(c, ops[k], opt);
       else
         solver.set_operating_point(ops[k]);
       r = solver.solve(start);
-    } else {
-      const auto t0 = std::chrono::steady_clock::now();
-      auto note = [&](EquilibriumResult& into, const std::string& s) {
-        into.log.push_back(s);
-        if (opt.log) opt.log(s);
-      };
-      EquilibriumResult cost;
-      // Stage 0: a Reynolds solve at the start attitude on the case's (or the last) grid.
-      const Grid g0 = k == 0 ? make_grid(c.slider, c.numerics.grid) : solver.grid();
-      AttitudeOptions quiet = opt;
-      quiet.compute_stiffness = false;
-      if (k == 0)
-        solver.setup(c, g0, ops[k], quiet);
-      else
-        solver.set_operating_point(ops[k]);
-      const long before = solver.reynolds_solve_count();
-      try {
-        solver.evaluate(start);
-      } catch (const InputError&) {
-        throw;
-      } catch (const Error& e) {
-        // No pressure to adapt to: solve on this grid (solve() lifts a start below the floor).
-        note(cost, std::string("no grid adaptation: the Reynolds solve at the start attitude failed (") +
-                       e.what() + ")");
-        solver.setup(c, g0, ops[k], opt);
-        r = solver.solve(start);
-        r.log.insert(r.log.begin(), cost.log.begin(), cost.log.end());
-        if (r.converged) start = r.attitude;
-        if (on_point) on_point(k, r, solver);
-        results.push_back(std::move(r));
-        continue;
-      }
-      cost.reynolds_solves += static_cast<int>(solver.reynolds_solve_count() - before);
-      HostView2D P0 = host_copy(solver.pressure());
-      const Grid g1 = adapt_grid(g0, c.numerics.grid, P0, solver.clearance().h_recess_cv);
-      note(cost, "grid adapted to the pressure at the start attitude");
-      // Stage 1: the approximate equilibrium on the first adapted grid.
-      AttitudeOptions loose = quiet;
-      loose.tolerance = std::max(kLooseTolerance, opt.tolerance);
-      setup_on(solver, c, g0, P0, g1, ops[k], loose);
-      const EquilibriumResult r1 = solver.solve(start);
-      add_cost(cost, r1);
-      const Attitude start2 = r1.converged ? r1.attitude : start;
-      HostView2D P1 = host_copy(solver.pressure());
-      const Grid g2 = adapt_grid(g1, c.numerics.grid, P1, solver.clearance().h_recess_cv);
-      note(cost, std::string("grid adapted again at the ") +
-                     (r1.converged ? "approximate equilibrium" : "last attitude (the loose solve did not converge)"));
-      // Stage 2: the equilibrium on the final grid.
-      setup_on(solver, c, g1, P1, g2, ops[k], opt);
-      r = solver.solve(start2);
-      r.log.insert(r.log.begin(), cost.log.begin(), cost.log.end());
-      r.iterations += cost.iterations;
-      r.reynolds_solves += cost.reynolds_solves;
-      r.linearized_solves += cost.linearized_solves;
-      r.grid_adaptations = 2;
-      r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     if (r.converged) start = r.attitude;  // continuation to the next point
     if (on_point) on_point(k, r, solver);
