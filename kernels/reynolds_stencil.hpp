@@ -88,18 +88,54 @@ KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int s
   }
 }
 
-/// Per-node assembly and residual. Views: P, h_* in metres (scaled by inv_hm), face data as in
-/// ReynoldsSolver (lambda per face; lenx/geox on x-faces (nx+1, ny); leny/geoy on y-faces
-/// (nx, ny+1)); area (nx, ny); squeeze: R += sq0 area H P - sold (sold precomputed).
-struct ReynoldsAssemble {
+/// Face fluxes, each face once: x-face i (between nodes i-1 and i, i = 1..nx-1, j < ny) into
+/// Jx, dLx, dRx and y-face j (between nodes (i, j-1) and (i, j), j = 1..ny-1, i < nx) into
+/// Jy, dLy, dRy (J, dJ/dP_L, dJ/dP_R of reynolds_face_flux, L the lower index). Boundary faces
+/// (i = 0, nx; j = 0, ny) are not touched: no node's residual uses them. Run over
+/// (nx + 1) x (ny + 1). Without derivatives (a residual alone) only Jx, Jy are written.
+struct ReynoldsFaceFluxes {
   FlowFactorDevice ff;
-  ConstView2D P, h_cv, h_xf, h_yf;
-  ConstView2D lam_x, lam_y, len_x, geo_x, len_y, geo_y, area, sold;
+  ConstView2D P, h_xf, h_yf;
+  ConstView2D lam_x, lam_y, len_x, geo_x, len_y, geo_y;
+  View2D Jx, dLx, dRx, Jy, dLy, dRy;
+  double inv_hm = 1.0;
+  int nx = 0, ny = 0, scheme = kPowerLaw;
+  bool newton = true, derivatives = true;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    double J, dL, dR;
+    if (i >= 1 && i < nx && j < ny) {
+      reynolds_face_flux(ff, scheme, newton, P(i - 1, j), P(i, j), h_xf(i, j) * inv_hm,
+                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR);
+      Jx(i, j) = J;
+      if (derivatives) {
+        dLx(i, j) = dL;
+        dRx(i, j) = dR;
+      }
+    }
+    if (j >= 1 && j < ny && i < nx) {
+      reynolds_face_flux(ff, scheme, newton, P(i, j - 1), P(i, j), h_yf(i, j) * inv_hm,
+                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR);
+      Jy(i, j) = J;
+      if (derivatives) {
+        dLy(i, j) = dL;
+        dRy(i, j) = dR;
+      }
+    }
+  }
+};
+
+/// Per-node assembly and residual from the face fluxes of ReynoldsFaceFluxes (run that first
+/// on the same P). Views: P, h_cv in metres (scaled by inv_hm); area (nx, ny); squeeze:
+/// R += sq0 area H P - sold (sold precomputed).
+struct ReynoldsAssemble {
+  ConstView2D P, h_cv, area, sold;
+  ConstView2D Jx, dLx, dRx, Jy, dLy, dRy;
   View2D aP, aE, aW, aN, aS, b, R;
   double inv_hm = 1.0;
   double sq0 = 0.0;
-  int nx = 0, ny = 0, scheme = kPowerLaw;
-  bool newton = true, y_zero_flux = false, assemble = true;
+  int nx = 0, ny = 0;
+  bool y_zero_flux = false, assemble = true;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
     const bool dirichlet = i == 0 || i == nx - 1 || (!y_zero_flux && (j == 0 || j == ny - 1));
@@ -113,49 +149,30 @@ struct ReynoldsAssemble {
       }
       return;
     }
-    const double Pp = P(i, j);
-    double res = 0.0, ap = 0.0, ae = 0.0, aw = 0.0, an = 0.0, as = 0.0;
-    double J, dL, dR;
-    // east face (x-face i+1): flux from P to E, outward
-    reynolds_face_flux(ff, scheme, newton, Pp, P(i + 1, j), h_xf(i + 1, j) * inv_hm,
-                       lam_x(i + 1, j), len_x(i + 1, j), geo_x(i + 1, j), J, dL, dR);
-    res += J;
-    ap += dL;
-    ae = -dR;
-    // west face (x-face i): flux from W to P, inward
-    reynolds_face_flux(ff, scheme, newton, P(i - 1, j), Pp, h_xf(i, j) * inv_hm, lam_x(i, j),
-                       len_x(i, j), geo_x(i, j), J, dL, dR);
-    res -= J;
-    ap -= dR;
-    aw = dL;
-    if (j + 1 < ny) {  // north face (y-face j+1)
-      reynolds_face_flux(ff, scheme, newton, Pp, P(i, j + 1), h_yf(i, j + 1) * inv_hm,
-                         lam_y(i, j + 1), len_y(i, j + 1), geo_y(i, j + 1), J, dL, dR);
-      res += J;
-      ap += dL;
-      an = -dR;
-    }
-    if (j > 0) {  // south face (y-face j)
-      reynolds_face_flux(ff, scheme, newton, P(i, j - 1), Pp, h_yf(i, j) * inv_hm, lam_y(i, j),
-                         len_y(i, j), geo_y(i, j), J, dL, dR);
-      res -= J;
-      ap -= dR;
-      as = dL;
-    }
-    if (sq0 != 0.0) {
-      const double Hc = h_cv(i, j) * inv_hm;
-      res += sq0 * area(i, j) * Hc * Pp - sold(i, j);
-      ap += sq0 * area(i, j) * Hc;
-    }
+    // east face (x-face i+1): flux from P to E, outward; west face (x-face i): inward
+    double res = Jx(i + 1, j) - Jx(i, j);
+    if (j + 1 < ny) res += Jy(i, j + 1);  // north face (y-face j+1)
+    if (j > 0) res -= Jy(i, j);           // south face (y-face j)
+    const double Hc = sq0 != 0.0 ? h_cv(i, j) * inv_hm : 0.0;
+    if (sq0 != 0.0) res += sq0 * area(i, j) * Hc * P(i, j) - sold(i, j);
     R(i, j) = res;
-    if (assemble) {
-      aP(i, j) = ap;
-      aE(i, j) = ae;
-      aW(i, j) = aw;
-      aN(i, j) = an;
-      aS(i, j) = as;
-      b(i, j) = -res;
+    if (!assemble) return;
+    double ap = dLx(i + 1, j) - dRx(i, j), an = 0.0, as = 0.0;
+    if (j + 1 < ny) {
+      ap += dLy(i, j + 1);
+      an = -dRy(i, j + 1);
     }
+    if (j > 0) {
+      ap -= dRy(i, j);
+      as = dLy(i, j);
+    }
+    if (sq0 != 0.0) ap += sq0 * area(i, j) * Hc;
+    aP(i, j) = ap;
+    aE(i, j) = -dRx(i + 1, j);
+    aW(i, j) = dLx(i, j);
+    aN(i, j) = an;
+    aS(i, j) = as;
+    b(i, j) = -res;
   }
 };
 

@@ -79,6 +79,8 @@ class Multigrid {
   int level_nx(int l) const { return levels_.at(l).nx; }
   int level_ny(int l) const { return levels_.at(l).ny; }
   const MultigridOptions& options() const { return options_; }
+  /// Changes options().tolerance for the next solves (no new set-up).
+  void set_tolerance(double tolerance) { options_.tolerance = tolerance; }
 
  private:
   struct Level {

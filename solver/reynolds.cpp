@@ -74,6 +74,12 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
   R_ = View2D("liftoff::Reynolds::R", nx_, ny_);
   dP_ = View2D("liftoff::Reynolds::dP", nx_, ny_);
   Ptrial_ = View2D("liftoff::Reynolds::Ptrial", nx_, ny_);
+  flux_.Jx = View2D("liftoff::Reynolds::Jx", nx_ + 1, ny_);
+  flux_.dLx = View2D("liftoff::Reynolds::dLx", nx_ + 1, ny_);
+  flux_.dRx = View2D("liftoff::Reynolds::dRx", nx_ + 1, ny_);
+  flux_.Jy = View2D("liftoff::Reynolds::Jy", nx_, ny_ + 1);
+  flux_.dLy = View2D("liftoff::Reynolds::dLy", nx_, ny_ + 1);
+  flux_.dRy = View2D("liftoff::Reynolds::dRy", nx_, ny_ + 1);
   rows_ = View1D("liftoff::Reynolds::rows", ny_);
   h_rows_ = HostView1D("liftoff::Reynolds::rows_host", ny_);
   auto hlx = Kokkos::create_mirror_view(len_x_);
@@ -136,6 +142,15 @@ void ReynoldsSolver::set_tolerance(double tolerance, bool quadratic_stop) {
   LIFTOFF_REQUIRE(tolerance > 0.0 && std::isfinite(tolerance), "ReynoldsSolver::set_tolerance: must be > 0");
   opt_.tolerance = tolerance;
   quadratic_stop_ = quadratic_stop && opt_.method == NonlinearMethod::Newton;
+}
+
+double ReynoldsSolver::forcing(int iteration, double r, double r_prev) const {
+  const double tight = opt_.multigrid.tolerance;
+  if (opt_.forcing_max <= tight || iteration == 1 || !(r_prev > 0.0)) return tight;
+  const double q = r / r_prev;  // Eisenstat-Walker choice 2, gamma = 0.9, alpha = 2
+  const double eta = 0.9 * q * q;
+  if (!(eta == eta)) return tight;
+  return std::fmin(opt_.forcing_max, std::fmax(tight, eta));
 }
 
 LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {
@@ -223,11 +238,12 @@ double ReynoldsSolver::residual_l2() const {
   return std::sqrt(s);
 }
 
-ReynoldsAssemble ReynoldsSolver::make_assemble(ConstView2D h_cv, ConstView2D h_xface,
-                                               ConstView2D h_yface, double sq0) const {
-  ReynoldsAssemble f;
+ReynoldsSolver::Assembly ReynoldsSolver::make_assembly(ConstView2D h_cv, ConstView2D h_xface,
+                                                      ConstView2D h_yface, double sq0) const {
+  Assembly a;
+  ReynoldsFaceFluxes& f = a.faces;
+  f = flux_;
   f.ff = ff_.device;
-  f.h_cv = h_cv;
   f.h_xf = h_xface;
   f.h_yf = h_yface;
   f.lam_x = bn_.lambda_xface;
@@ -236,28 +252,43 @@ ReynoldsAssemble ReynoldsSolver::make_assemble(ConstView2D h_cv, ConstView2D h_x
   f.geo_x = geo_x_;
   f.len_y = len_y_;
   f.geo_y = geo_y_;
-  f.area = area_;
-  f.sold = sold_;
-  f.aP = A_.aP; f.aE = A_.aE; f.aW = A_.aW; f.aN = A_.aN; f.aS = A_.aS; f.b = A_.b;
-  f.R = R_;
   f.inv_hm = 1.0 / hm_;
-  f.sq0 = sq0;
   f.nx = nx_;
   f.ny = ny_;
   f.scheme = scheme_code(opt_.scheme);
   f.newton = opt_.method == NonlinearMethod::Newton;
-  f.y_zero_flux = opt_.y_boundary == YBoundary::ZeroFlux;
-  return f;
+  ReynoldsAssemble& c = a.cells;
+  c.h_cv = h_cv;
+  c.area = area_;
+  c.sold = sold_;
+  c.Jx = flux_.Jx; c.dLx = flux_.dLx; c.dRx = flux_.dRx;
+  c.Jy = flux_.Jy; c.dLy = flux_.dLy; c.dRy = flux_.dRy;
+  c.aP = A_.aP; c.aE = A_.aE; c.aW = A_.aW; c.aN = A_.aN; c.aS = A_.aS; c.b = A_.b;
+  c.R = R_;
+  c.inv_hm = 1.0 / hm_;
+  c.sq0 = sq0;
+  c.nx = nx_;
+  c.ny = ny_;
+  c.y_zero_flux = opt_.y_boundary == YBoundary::ZeroFlux;
+  return a;
+}
+
+void ReynoldsSolver::run_assembly(Assembly a, ConstView2D P, bool assemble) const {
+  a.faces.P = P;
+  a.faces.derivatives = assemble;
+  a.cells.P = P;
+  a.cells.assemble = assemble;
+  Kokkos::parallel_for("liftoff::Reynolds::face_fluxes", policy(nx_ + 1, ny_ + 1), a.faces);
+  Kokkos::parallel_for(assemble ? "liftoff::Reynolds::assemble" : "liftoff::Reynolds::residual",
+                       policy(nx_, ny_), a.cells);
 }
 
 double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
                                      ConstView2D P) {
   check_spacing(h_cv, h_xface, h_yface);
-  ReynoldsAssemble f = make_assemble(h_cv, h_xface, h_yface, 0.0);
-  f.P = P;
-  f.newton = false;
-  f.assemble = false;
-  Kokkos::parallel_for("liftoff::Reynolds::residual", policy(nx_, ny_), f);
+  Assembly a = make_assembly(h_cv, h_xface, h_yface, 0.0);
+  a.faces.newton = false;
+  run_assembly(a, P, false);
   return residual_l2();
 }
 
@@ -324,21 +355,18 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
                             ReynoldsBadCount{P}, bad);
     if (bad > 0) fail_at_bad_node(P, 0, "non-positive or non-finite initial pressure");
   }
-  const ReynoldsAssemble f = make_assemble(h_cv, h_xface, h_yface, sq0);
+  const Assembly asm_kernels = make_assembly(h_cv, h_xface, h_yface, sq0);
   const MDPolicy2D pol = policy(nx_, ny_);
   const View2D dP = dP_, Pt = Ptrial_;
 
   auto residual_at = [&](ConstView2D Pv, bool assemble) {
-    ReynoldsAssemble g = f;
-    g.P = Pv;
-    g.assemble = assemble;
-    Kokkos::parallel_for(assemble ? "liftoff::Reynolds::assemble" : "liftoff::Reynolds::residual",
-                         pol, g);
+    run_assembly(asm_kernels, Pv, assemble);
     return residual_l2();
   };
 
   double r = residual_at(P, true);
   const double r0 = r;
+  double r_prev = r;
   st.residual_history.push_back(r);
   int failed_searches = 0;
   for (int it = 1; it <= opt_.max_iterations; ++it) {
@@ -349,7 +377,8 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
          << " x initial residual " << r0 << " at nonlinear iteration " << it - 1;
       throw Error(os.str());
     }
-    // linear solve for the step
+    // linear solve for the step, to the forcing term of this iteration
+    mg_.set_tolerance(forcing(it, r, r_prev));
     Kokkos::deep_copy(dP, 0.0);
     const LinearSolveReport lr = linear_solve(st);
     st.linear_cycles += lr.cycles;
@@ -414,6 +443,7 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
       st.residual_history.push_back(r);
       break;
     }
+    r_prev = r;
     r = residual_at(P, true);
     st.residual_history.push_back(r);
   }

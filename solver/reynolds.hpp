@@ -52,6 +52,13 @@ struct ReynoldsOptions {
   /// Multigrid settings; tolerance is the relative residual reduction of each linear step
   /// (inexact Newton: 1e-6 keeps the outer convergence at least linear with factor 1e-6).
   MultigridOptions multigrid = default_multigrid();
+  /// Inexact Newton (Eisenstat & Walker 1996, choice 2): the first linear step of a solve is
+  /// solved to multigrid.tolerance; step k > 1 to eta_k = 0.9 (R_k / R_{k-1})^2, kept within
+  /// [multigrid.tolerance, forcing_max]. While Newton is far from the solution (slow residual
+  /// decrease) the linear solves stop early; near it they tighten, so the quadratic
+  /// convergence and the final tolerance are unchanged. forcing_max <= multigrid.tolerance:
+  /// every step to multigrid.tolerance.
+  double forcing_max = 0.1;
   static MultigridOptions default_multigrid() {
     MultigridOptions m;
     m.tolerance = 1e-6;
@@ -138,9 +145,16 @@ class ReynoldsSolver {
   double reference_height_m() const { return hm_; }
 
  private:
-  /// The assembly/residual functor with every field but P, newton and assemble set.
-  ReynoldsAssemble make_assemble(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
-                                 double sq0) const;
+  /// The face-flux and node kernels of one assembly (or residual), every field set but P and
+  /// the assemble flags, which run_assembly sets.
+  struct Assembly {
+    ReynoldsFaceFluxes faces;
+    ReynoldsAssemble cells;
+  };
+  Assembly make_assembly(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
+                         double sq0) const;
+  /// Face fluxes, then the residual R_ (and, with assemble, the system A_) at P.
+  void run_assembly(Assembly a, ConstView2D P, bool assemble) const;
   SolveStats solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, double sq0,
                         bool single_step,
                         View2D P);
@@ -158,8 +172,12 @@ class ReynoldsSolver {
   int nx_ = 0, ny_ = 0;
   double residual_l2() const;  ///< 2-norm of R_ (deterministic)
   LinearSolveReport linear_solve(SolveStats& st);  ///< A_ dP_ = b with the configured solver
+  /// Relative linear tolerance of nonlinear iteration `iteration` (1-based) from the residuals
+  /// before it (r) and before the previous one (r_prev): ReynoldsOptions::forcing_max.
+  double forcing(int iteration, double r, double r_prev) const;
 
   View2D len_x_, geo_x_, len_y_, geo_y_, area_, sold_, R_, dP_, Ptrial_;
+  ReynoldsFaceFluxes flux_;  ///< holds only the face-flux Views (allocated at setup)
   View1D rows_;
   HostView1D h_rows_;
   Stencil5 A_;

@@ -192,7 +192,9 @@ void pico_adapted_grid_keeps_multigrid_convergence() {
     View2D h_cv("h_cv", nx, ny), h_xf("h_xf", nx + 1, ny), h_yf("h_yf", nx, ny + 1);
     compute_spacing(cl, att, h_cv, h_xf, h_yf);
     ReynoldsSolver s;
-    s.setup(g, c, op);
+    ReynoldsOptions ro;
+    ro.forcing_max = 0.0;  // every Newton system to the same 1e-6: a factor per system
+    s.setup(g, c, op, ro);
     View2D P("P", nx, ny);
     Kokkos::deep_copy(P, 1.0);
     const SolveStats st = s.solve_steady(h_cv, h_xf, h_yf, P);
