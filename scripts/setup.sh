@@ -6,8 +6,11 @@
 #   scripts/setup.sh            # packages + OpenMP Kokkos
 #   scripts/setup.sh --cuda     # also a CUDA Kokkos prefix (sm_80), see docs/gpu.md
 #   scripts/setup.sh --print-prefix   # print the OpenMP Kokkos prefix and exit
+#   scripts/setup.sh --print-source   # print where the Kokkos source tree is (or goes) and exit
 #
-# Environment: LIFTOFF_CACHE (default ~/.cache/liftoff) holds the Kokkos prefixes.
+# Environment: LIFTOFF_CACHE (default ~/.cache/liftoff) holds the Kokkos prefixes and sources.
+# LIFTOFF_NO_APT=1: no package check or install, no apt-get source (a machine without a mirror:
+# scripts/offline-pack.sh provides the packages and the source).
 set -euo pipefail
 
 KOKKOS_VERSION=3.4.1
@@ -22,7 +25,8 @@ for a in "$@"; do
     --cuda) want_cuda=1 ;;
     --print-prefix) echo "$OMP_PREFIX"; exit 0 ;;
     --print-cuda-prefix) echo "$CUDA_PREFIX"; exit 0 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    --print-source) echo "$SRC_ROOT/kokkos-$KOKKOS_VERSION"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option '$a' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -37,6 +41,8 @@ PKGS=(build-essential cmake pkg-config dpkg-dev libeigen3-dev libosmesa6-dev lib
       nlohmann-json3-dev ffmpeg libfreetype-dev fonts-dejavu-core clang
       libopenmpi-dev openmpi-bin)
 missing=()
+no_apt="${LIFTOFF_NO_APT:-0}"
+[ "$no_apt" = 1 ] && PKGS=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
@@ -48,6 +54,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   say "installing: ${missing[*]}"
   apt_update
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+elif [ "$no_apt" = 1 ]; then
+  say "LIFTOFF_NO_APT=1: Debian packages not checked"
 else
   say "Debian packages present"
 fi
@@ -56,6 +64,10 @@ fi
 fetch_kokkos_source() {
   local dst="$SRC_ROOT/kokkos-$KOKKOS_VERSION"
   if [ -f "$dst/CMakeLists.txt" ]; then echo "$dst"; return; fi
+  if [ "$no_apt" = 1 ]; then
+    echo "setup.sh: LIFTOFF_NO_APT=1 and no Kokkos source at $dst (scripts/offline-pack.sh make)" >&2
+    exit 1
+  fi
   mkdir -p "$SRC_ROOT"
   # a deb-src entry is needed for apt-get source
   if ! grep -rqsE '^(Types:.*deb-src|deb-src )' /etc/apt/sources.list /etc/apt/sources.list.d/; then
