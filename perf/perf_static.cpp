@@ -22,12 +22,7 @@ namespace {
 
 using namespace liftoff;
 
-void uniform(Case& c, int n) {
-  c.numerics.grid.nx = n;
-  c.numerics.grid.ny = n;
-  c.numerics.grid.x_sections.clear();
-  c.numerics.grid.y_sections.clear();
-}
+void uniform(Case& c, int n) { set_uniform_grid(c.numerics.grid, n, n); }
 
 void pico(int n, bool adapted) {
   const std::string run = std::string(LIFTOFF_SHARED_DIR) + "/reference/cml-samples/pico/run.dat";

@@ -20,9 +20,7 @@ namespace {
 
 liftoff::Case nutcracker(int n) {
   liftoff::Case c = liftoff::load_case(std::string(LIFTOFF_SOURCE_DIR) + "/examples/nutcracker.toml");
-  c.numerics.grid.nx = c.numerics.grid.ny = n;
-  c.numerics.grid.x_sections.clear();
-  c.numerics.grid.y_sections.clear();
+  liftoff::set_uniform_grid(c.numerics.grid, n, n);
   return c;
 }
 

@@ -153,6 +153,15 @@ struct GridSpec {
   int geometry_subsamples = 4;  ///< sub-cell samples per direction for area-averaged recess
 };
 
+/// A uniform nx x ny grid: the graded sections, which refer to node indices of the old size,
+/// are cleared (adaptation settings are kept).
+inline void set_uniform_grid(GridSpec& g, int nx, int ny) {
+  g.nx = nx;
+  g.ny = ny;
+  g.x_sections.clear();
+  g.y_sections.clear();
+}
+
 struct Numerics {
   GridSpec grid;
   DiffScheme scheme = DiffScheme::PowerLaw;

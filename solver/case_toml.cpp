@@ -14,6 +14,7 @@
 #include "solver/case_internal.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
+#include "solver/toml_parse.hpp"
 
 namespace liftoff {
 
@@ -672,13 +673,7 @@ std::vector<std::string> split_lines(const std::string& text) {
 Case parse_case_toml(const std::string& text, const std::string& file_label) {
   FieldOrigins origins;
   Doc doc{file_label, detail::split_lines(text), &origins};
-  toml::table root;
-  try {
-    root = toml::parse(std::string_view(text), std::string_view(file_label));
-  } catch (const toml::parse_error& e) {
-    throw InputError(file_label, static_cast<int>(e.source().begin.line), "",
-                     "TOML syntax error: " + std::string(e.description()));
-  }
+  toml::table root = detail::parse_toml(text, file_label);
   Case c;
   c.source_file = file_label;
   Section top(&doc, &root, "");

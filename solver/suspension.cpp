@@ -8,6 +8,7 @@
 
 #include "solver/case_internal.hpp"
 #include "solver/error.hpp"
+#include "solver/toml_parse.hpp"
 
 namespace liftoff {
 
@@ -39,13 +40,7 @@ double modal_number(const std::string& path, const toml::table& t, const std::st
 
 std::vector<SuspensionMode> read_modal_file(const std::string& path) {
   const std::string text = detail::read_text_file(path);
-  toml::table root;
-  try {
-    root = toml::parse(std::string_view(text), std::string_view(path));
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, static_cast<int>(e.source().begin.line), "",
-                     "TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = detail::parse_toml(text, path);
   for (const auto& [k, v] : root)
     if (k.str() != "mode")
       throw InputError(path, line_of(v), std::string(k.str()), "unknown key (expected [[mode]] tables)");

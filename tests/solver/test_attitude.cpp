@@ -19,10 +19,7 @@ constexpr double kGf = 9.80665e-3;
 
 Case taper_flat(int nx = 49, int ny = 33) {
   Case c = load_case(test::source_path("examples/taper-flat.toml"));
-  c.numerics.grid.nx = nx;
-  c.numerics.grid.ny = ny;
-  c.numerics.grid.x_sections.clear();
-  c.numerics.grid.y_sections.clear();
+  set_uniform_grid(c.numerics.grid, nx, ny);
   c.numerics.grid.geometry_subsamples = 2;
   return c;
 }

@@ -412,10 +412,7 @@ void statistics_match_hand_computed_values() {
 /// trailing-edge fly height, and its history starts at rest (pitch change 0) and runs forward.
 void dynamic_point_agrees_with_the_quasi_static_one() {
   Case c = load_case(test::source_path("examples/nutcracker.toml"));
-  c.numerics.grid.nx = 33;
-  c.numerics.grid.ny = 33;
-  c.numerics.grid.x_sections.clear();
-  c.numerics.grid.y_sections.clear();
+  set_uniform_grid(c.numerics.grid, 33, 33);
   c.dynamics.startup_duration_s = 2e-4;
   SweepSpec qs, dyn;
   dyn.dynamic = true;

@@ -20,10 +20,7 @@ namespace {
 const Case& coarse_nutcracker() {
   static const Case c = [] {
     Case b = load_case(test::source_path("examples/nutcracker.toml"));
-    b.numerics.grid.nx = 49;
-    b.numerics.grid.ny = 49;
-    b.numerics.grid.x_sections.clear();
-    b.numerics.grid.y_sections.clear();
+    set_uniform_grid(b.numerics.grid, 49, 49);
     return b;
   }();
   return c;

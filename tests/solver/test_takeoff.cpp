@@ -28,9 +28,7 @@ namespace fs = std::filesystem;
 
 Case nutcracker(int n) {
   Case c = load_case(test::source_path("examples/nutcracker.toml"));
-  c.numerics.grid.nx = c.numerics.grid.ny = n;
-  c.numerics.grid.x_sections.clear();
-  c.numerics.grid.y_sections.clear();
+  set_uniform_grid(c.numerics.grid, n, n);
   return c;
 }
 

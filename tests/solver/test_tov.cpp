@@ -14,10 +14,7 @@ namespace {
 
 Case coarse_taper_flat() {
   Case c = load_case(test::source_path("examples/taper-flat.toml"));
-  c.numerics.grid.nx = 33;
-  c.numerics.grid.ny = 25;
-  c.numerics.grid.x_sections.clear();
-  c.numerics.grid.y_sections.clear();
+  set_uniform_grid(c.numerics.grid, 33, 25);
   c.numerics.grid.geometry_subsamples = 2;
   c.numerics.reynolds_tolerance = 1e-8;
   return c;
@@ -81,9 +78,7 @@ void tov_falls_with_sigma() {
 void tov_found_where_the_attitude_turns_fast() {
   Case c = load_case(test::source_path("examples/nutcracker.toml"));
   c.slider.crown_m = 0.0;
-  c.numerics.grid.nx = c.numerics.grid.ny = 65;
-  c.numerics.grid.x_sections.clear();
-  c.numerics.grid.y_sections.clear();
+  set_uniform_grid(c.numerics.grid, 65, 65);
   TakeoffOptions o;
   o.attitude.compute_stiffness = false;
   const TakeoffResult t = quasi_static_takeoff(c, o);
