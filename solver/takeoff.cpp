@@ -524,20 +524,30 @@ double TakeoffRun::rw_spacing(const AttitudeSolver& s, const Attitude& a, double
   return poi.empty() ? ms : s.spacing_at(a, poi[0].x_m, poi[0].y_m);
 }
 
-HistoryRow TakeoffRun::make_row(const Attitude& a, const AttitudeLoads& l, double t, double rpm,
-                                double dt, int iters, int phase) const {
+namespace {
+/// The fields of a history row that come from the time, the disk and the attitude and loads
+/// (the spacings at the read/write element and the minimum are the caller's).
+HistoryRow attitude_row(double t, double rpm, double speed_m_s, const Attitude& a,
+                        const AttitudeLoads& l) {
   HistoryRow r;
   r.time_s = t;
   r.disk_rpm = rpm;
-  r.disk_speed_m_s = disk_speed(rpm);
+  r.disk_speed_m_s = speed_m_s;
   r.te_fly_height_m = a.fly_height_m;
-  r.rw_fly_height_m = rw_spacing(solver_, a, &r.min_fly_height_m);
   r.pitch_rad = a.pitch_rad;
   r.roll_rad = a.roll_rad;
   r.air_force_N = l.air.force_N;
   r.contact_force_N = l.contact.force_N;
   r.friction_force_N = l.contact.friction_N;
   r.contact_area_m2 = l.contact.real_area_m2;
+  return r;
+}
+}  // namespace
+
+HistoryRow TakeoffRun::make_row(const Attitude& a, const AttitudeLoads& l, double t, double rpm,
+                                double dt, int iters, int phase) const {
+  HistoryRow r = attitude_row(t, rpm, disk_speed(rpm), a, l);
+  r.rw_fly_height_m = rw_spacing(solver_, a, &r.min_fly_height_m);
   r.dt_s = dt;
   r.coupling_iterations = iters;
   r.phase = phase;
@@ -640,19 +650,9 @@ void TakeoffRun::quasi_static_continuation() {
     const double t = dyn_.start_time_s + spinup_time_for_rpm(c_.disk.spinup, p.rpm);
     if (!(t > rows_.back().time_s) || !std::isfinite(t)) continue;
     const EquilibriumResult& e = p.eq;
-    HistoryRow r;
-    r.time_s = t;
-    r.disk_rpm = p.rpm;
-    r.disk_speed_m_s = p.speed_m_s;
-    r.te_fly_height_m = e.attitude.fly_height_m;
+    HistoryRow r = attitude_row(t, p.rpm, p.speed_m_s, e.attitude, e.loads);
     r.rw_fly_height_m = e.poi_spacing_m.empty() ? e.min_spacing_m : e.poi_spacing_m[0];
     r.min_fly_height_m = e.min_spacing_m;
-    r.pitch_rad = e.attitude.pitch_rad;
-    r.roll_rad = e.attitude.roll_rad;
-    r.air_force_N = e.loads.air.force_N;
-    r.contact_force_N = e.loads.contact.force_N;
-    r.friction_force_N = e.loads.contact.friction_N;
-    r.contact_area_m2 = e.loads.contact.real_area_m2;
     r.phase = 1;
     rows_.push_back(r);
   }
