@@ -454,6 +454,37 @@ void linear_solver_choice_does_not_change_answer() {
               sm.stats.iterations, sm.stats.linear_cycles, sm.stats.direct_fallbacks);
 }
 
+/// Inexact Newton (ReynoldsOptions::forcing_max, Eisenstat-Walker forcing) ends at the pressure
+/// of the exact-step iteration (every linear step to 1e-6) within the nonlinear tolerance's
+/// reach, on the recessed pad from P = 1, with fewer multigrid cycles and at most one more Newton
+/// step; the later steps tighten, so the last step's linear tolerance is the tight one.
+void inexact_newton_same_answer_fewer_cycles() {
+  const int nx = 97, ny = 81;
+  const Grid g = make_grid2(nx, ny);
+  const Case c = test_case(SlipModel::FukuiKaneko);
+  const OperatingPoint op{0.025, 0.15, 7200.0};
+  auto h = [](double x, double y) {
+    return kHm * (1.0 + 2.0 * (1.0 - x / kL) + 0.3 * y / kW + (x < 0.6 * kL && x > 0.3 * kL ? 5.0 : 0.0));
+  };
+  const Solved inexact = solve_2d(g, c, op, h);  // default forcing
+  ReynoldsOptions fixed;
+  fixed.forcing_max = 0.0;
+  const Solved exact = solve_2d(g, c, op, h, fixed);
+  ASSERT_TRUE(inexact.stats.converged && exact.stats.converged);
+  double dp = 0.0, pmax = 0.0;
+  for (size_t k = 0; k < exact.P.size(); ++k) {
+    dp = std::fmax(dp, std::fabs(inexact.P[k] - exact.P[k]));
+    pmax = std::fmax(pmax, exact.P[k]);
+  }
+  std::printf("  forcing: %d Newton steps, %d cycles; every step to 1e-6: %d steps, %d cycles; "
+              "max |dP| / max P = %.2e\n",
+              inexact.stats.iterations, inexact.stats.linear_cycles, exact.stats.iterations,
+              exact.stats.linear_cycles, dp / pmax);
+  EXPECT_LT(dp, 1e-8 * pmax);
+  EXPECT_LT(inexact.stats.linear_cycles, exact.stats.linear_cycles);
+  EXPECT_LE(inexact.stats.iterations, exact.stats.iterations + 1);
+}
+
 // ------------------------------------------------------------ the pico sample
 /// The CML pico slider (8 rails, 1.6 um base recess, h_m = 5 nm, Lambda ~ 1e6, FK slip with the
 /// standard-atmosphere air of its run.dat) at CML Air's converged attitude (6.872 nm,
@@ -595,6 +626,7 @@ TEST(Reynolds2D, TransientHugeStepIsSteady) { transient_with_huge_step_is_steady
 TEST(Reynolds2D, Bdf2SecondOrderInTime) { bdf2_second_order_in_time(); }
 TEST(Reynolds2D, MultigridMatchesDirect) { multigrid_matches_direct(); }
 TEST(Reynolds2D, LinearSolverChoiceSameAnswer) { linear_solver_choice_does_not_change_answer(); }
+TEST(Reynolds2D, InexactNewtonSameAnswerFewerCycles) { inexact_newton_same_answer_fewer_cycles(); }
 TEST(Reynolds2D, PicoForcesMatchCmlAir) {
   LIFTOFF_REQUIRE_SHARED(run, "reference/cml-samples/pico/run.dat");
   LIFTOFF_REQUIRE_SHARED(rail, "reference/cml-samples/pico/rail.dat");
