@@ -4,7 +4,7 @@
 #     (build-gpucheck-omp: the three benchmarks) with all cores;
 #  2. the OpenMP benchmarks on 2 threads, pinned to cores 0-1, while the CUDA variant
 #     (build-gpucheck-cuda via scripts/cuda-check.sh: library, CLI, tests, benchmarks) builds
-#     on the other cores;
+#     on the other cores (one after the other with 4 cores or fewer, or without taskset);
 #  3. the CUDA build's unit tests (ctest -L unit) on the GPU, then the same benchmarks on the GPU:
 #     Reynolds (steady pico solve), contact (table kernel) and take-off (start-up steps) at
 #     257^2, 513^2, 1025^2 and 2049^2 (GPU_CHECK_SIZES overrides);
@@ -60,10 +60,21 @@ else
   build_jobs=$jobs
 fi
 t1=$(date +%s)
-( LIFTOFF_JOBS="$build_jobs" "${pin_build[@]}" bash "$root/scripts/cuda-check.sh" "$cuda" \
+cuda_build() {
+  LIFTOFF_JOBS="$build_jobs" "${pin_build[@]}" bash "$root/scripts/cuda-check.sh" "$cuda" \
     >"$out/cuda-build.log" 2>&1
-  echo $? >"$out/cuda-build.rc" ) &
-build_pid=$!
+  echo $? >"$out/cuda-build.rc"
+}
+# Beside the benchmarks only on cores of its own: two OpenMP threads sharing their cores with a
+# compiler stall at every barrier (a 65^2 solve took 22 s instead of hundredths of a second
+# that way on a 2-core machine).
+build_pid=""
+if [ ${#pin_omp[@]} -gt 0 ]; then
+  cuda_build &
+  build_pid=$!
+else
+  cuda_build
+fi
 run_omp() {  # name, timeout, args...
   local name="$1" limit="$2"; shift 2
   OMP_NUM_THREADS=2 OMP_PROC_BIND=false timeout "$limit" "${pin_omp[@]}" "$omp/perf/$name" "$@" \
@@ -80,7 +91,7 @@ run_omp perf_reynolds 150 "${reyn_args[@]}"
 run_omp perf_contact 90 "${cont_args[@]}"
 run_omp perf_takeoff 150 "${take_args[@]}"
 log "OpenMP benchmarks (2 threads${pin_omp:+, cores 0-1, beside the CUDA build}): $(( $(date +%s) - t1 )) s"
-wait "$build_pid"
+[ -n "$build_pid" ] && wait "$build_pid"
 if [ "$(cat "$out/cuda-build.rc" 2>/dev/null)" != 0 ]; then
   log "CUDA build failed (see $out/cuda-build.log)"; tail -30 "$out/cuda-build.log"; exit 1
 fi
