@@ -433,20 +433,24 @@ void multigrid_matches_direct() {
   EXPECT_LT(e, 1e-10 * m) << "multigrid " << r.cycles << " cycles, factor " << r.convergence_factor;
 }
 
-/// Whatever the linear solver does (multigrid, or SparseLU after a multigrid failure), the
-/// Newton iteration ends at the same pressure; here a recessed pad (spacing ratio 8:3).
-void linear_solver_choice_does_not_change_answer() {
-  const int nx = 97, ny = 81;
-  const Grid g = make_grid2(nx, ny);
+/// The recessed pad (spacing ratio 8:3) on 97 x 81 with FK slip, solved from P = 1.
+Solved solve_recessed_pad(ReynoldsOptions opt = {}) {
+  const Grid g = make_grid2(97, 81);
   const Case c = test_case(SlipModel::FukuiKaneko);
   const OperatingPoint op{0.025, 0.15, 7200.0};
   auto h = [](double x, double y) {
     return kHm * (1.0 + 2.0 * (1.0 - x / kL) + 0.3 * y / kW + (x < 0.6 * kL && x > 0.3 * kL ? 5.0 : 0.0));
   };
-  const Solved sm = solve_2d(g, c, op, h);  // default: multigrid
+  return solve_2d(g, c, op, h, opt);
+}
+
+/// Whatever the linear solver does (multigrid, or SparseLU after a multigrid failure), the
+/// Newton iteration ends at the same pressure; here the recessed pad.
+void linear_solver_choice_does_not_change_answer() {
+  const Solved sm = solve_recessed_pad();  // default: multigrid
   ReynoldsOptions od;
   od.linear_solver = LinearSolverKind::Direct;
-  const Solved sd = solve_2d(g, c, op, h, od);
+  const Solved sd = solve_recessed_pad(od);
   double dp = 0.0;
   for (size_t k = 0; k < sm.P.size(); ++k) dp = std::fmax(dp, std::fabs(sm.P[k] - sd.P[k]));
   EXPECT_LT(dp, 1e-8);
@@ -459,17 +463,10 @@ void linear_solver_choice_does_not_change_answer() {
 /// reach, on the recessed pad from P = 1, with fewer multigrid cycles and at most one more Newton
 /// step; the later steps tighten, so the last step's linear tolerance is the tight one.
 void inexact_newton_same_answer_fewer_cycles() {
-  const int nx = 97, ny = 81;
-  const Grid g = make_grid2(nx, ny);
-  const Case c = test_case(SlipModel::FukuiKaneko);
-  const OperatingPoint op{0.025, 0.15, 7200.0};
-  auto h = [](double x, double y) {
-    return kHm * (1.0 + 2.0 * (1.0 - x / kL) + 0.3 * y / kW + (x < 0.6 * kL && x > 0.3 * kL ? 5.0 : 0.0));
-  };
-  const Solved inexact = solve_2d(g, c, op, h);  // default forcing
+  const Solved inexact = solve_recessed_pad();  // default forcing
   ReynoldsOptions fixed;
   fixed.forcing_max = 0.0;
-  const Solved exact = solve_2d(g, c, op, h, fixed);
+  const Solved exact = solve_recessed_pad(fixed);
   ASSERT_TRUE(inexact.stats.converged && exact.stats.converged);
   double dp = 0.0, pmax = 0.0;
   for (size_t k = 0; k < exact.P.size(); ++k) {
