@@ -147,10 +147,9 @@ void ReynoldsSolver::set_tolerance(double tolerance, bool quadratic_stop) {
 double ReynoldsSolver::forcing(int iteration, double r, double r_prev) const {
   const double tight = opt_.multigrid.tolerance;
   if (opt_.forcing_max <= tight || iteration == 1 || !(r_prev > 0.0)) return tight;
-  const double q = r / r_prev;  // Eisenstat-Walker choice 2, gamma = 0.9, alpha = 2
-  const double eta = 0.9 * q * q;
-  if (!(eta == eta)) return tight;
-  return std::fmin(opt_.forcing_max, std::fmax(tight, eta));
+  // Eisenstat-Walker choice 2, gamma = 0.9, alpha = 2; solve_impl has checked that r is finite
+  const double q = r / r_prev;
+  return std::fmin(opt_.forcing_max, std::fmax(tight, 0.9 * q * q));
 }
 
 LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {
@@ -286,9 +285,7 @@ void ReynoldsSolver::run_assembly(Assembly a, ConstView2D P, bool assemble) cons
 double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
                                      ConstView2D P) {
   check_spacing(h_cv, h_xface, h_yface);
-  Assembly a = make_assembly(h_cv, h_xface, h_yface, 0.0);
-  a.faces.newton = false;
-  run_assembly(a, P, false);
+  run_assembly(make_assembly(h_cv, h_xface, h_yface, 0.0), P, false);
   return residual_l2();
 }
 
