@@ -34,7 +34,13 @@ class ArgReader {
     std::vector<int> v;
     std::stringstream in(value());
     std::string item;
-    while (std::getline(in, item, ',')) v.push_back(std::stoi(item));
+    while (std::getline(in, item, ',')) {
+      try {
+        v.push_back(std::stoi(item));
+      } catch (const std::exception&) {
+        die(cur_ + ": '" + item + "' is not an integer (a comma-separated list like 257,513)");
+      }
+    }
     return v;
   }
   [[noreturn]] void unknown() const { die("unknown option " + cur_); }

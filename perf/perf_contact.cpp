@@ -7,14 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <cstdlib>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "kernels/contact.hpp"
 #include "kernels/types.hpp"
+#include "perf/perf_args.hpp"
 #include "solver/contact.hpp"
 
 namespace {
@@ -195,14 +193,12 @@ Result run(const AsperityContact& model, int n, const Contact& c, bool all_in_co
 int main(int argc, char** argv) {
   bool full = false;
   std::vector<int> sizes_arg;  // --sizes a,b,c (perf/gpu-check.sh)
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--full") == 0) full = true;
-    if (std::strcmp(argv[i], "--sizes") == 0 && i + 1 < argc) {
-      std::stringstream ss(argv[++i]);
-      std::string item;
-      while (std::getline(ss, item, ','))
-        if (std::atoi(item.c_str()) >= 3) sizes_arg.push_back(std::atoi(item.c_str()));
-    }
+  liftoff::perf::ArgReader args(argc, argv, "perf_contact");
+  while (args.next()) {
+    if (args.is("--full")) full = true;
+    else if (args.is("--sizes"))
+      for (int n : args.int_list())
+        if (n >= 3) sizes_arg.push_back(n);
   }
   Kokkos::initialize(argc, argv);
   // Two CEB parameter sets: Y = 15 GPa (omega_c/sigma ~ 0.8: the elastic integral spans a
