@@ -40,24 +40,25 @@ PKGS=(build-essential cmake pkg-config dpkg-dev libeigen3-dev libosmesa6-dev lib
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtomlplusplus-dev
       nlohmann-json3-dev ffmpeg libfreetype-dev fonts-dejavu-core clang
       libopenmpi-dev openmpi-bin)
-missing=()
 no_apt="${LIFTOFF_NO_APT:-0}"
-[ "$no_apt" = 1 ] && PKGS=()
-for p in "${PKGS[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
 apt_updated=0
 apt_update() {
   if [ $apt_updated = 0 ]; then $SUDO apt-get update -qq; apt_updated=1; fi
 }
-if [ ${#missing[@]} -gt 0 ]; then
-  say "installing: ${missing[*]}"
-  apt_update
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-elif [ "$no_apt" = 1 ]; then
+if [ "$no_apt" = 1 ]; then
   say "LIFTOFF_NO_APT=1: Debian packages not checked"
 else
-  say "Debian packages present"
+  missing=()
+  for p in "${PKGS[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    say "installing: ${missing[*]}"
+    apt_update
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  else
+    say "Debian packages present"
+  fi
 fi
 
 # --- Kokkos source from Debian's trilinos package ---------------------------
