@@ -155,10 +155,47 @@ struct AttitudeSolver::Impl {
     return loads_at(a);
   }
 
+  /// Shear force of the air film on the ABS and its moments about the load point (arm zl).
+  /// Per x-face between nodes i-1 and i (CML Air's getfxp/shear): -(h/2)(p_i - p_{i-1}) dy
+  /// (pressure-driven) plus mu U_x dx dy / (h + 2 a lambda_a) (Couette with slip); y alike.
+  void air_shear(AttitudeLoads& out) const {
+    const Grid& g = clr.grid;
+    const int nx = g.nx(), ny = g.ny();
+    auto hP = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), P);
+    auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h_xf);
+    auto hy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h_yf);
+    const double pa = c.air.ambient_pressure_Pa, mu = c.air.viscosity_Pa_s;
+    const double alpha = c.air.accommodation > 0.0 ? c.air.accommodation : 1.0;
+    const double slip = 2.0 * (2.0 - alpha) / alpha * c.air.mean_free_path_m;
+    double fx = 0.0, fy = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      const double dy = g.y.cv_width(j);
+      for (int i = 1; i < nx; ++i) {
+        const double dx = g.x.node_m[i] - g.x.node_m[i - 1], h = hx(i, j);
+        const double u = disk_velocity(op, L, W, g.x.face_m[i], g.y.node_m[j]).x;
+        fx += -0.5 * h * (hP(i, j) - hP(i - 1, j)) * pa * dy + mu * u * dx * dy / (h + slip);
+      }
+    }
+    for (int j = 1; j < ny; ++j) {
+      const double dy = g.y.node_m[j] - g.y.node_m[j - 1];
+      for (int i = 0; i < nx; ++i) {
+        const double dx = g.x.cv_width(i), h = hy(i, j);
+        const double v = disk_velocity(op, L, W, g.x.node_m[i], g.y.face_m[j]).y;
+        fy += -0.5 * h * (hP(i, j) - hP(i, j - 1)) * pa * dx + mu * v * dx * dy / (h + slip);
+      }
+    }
+    const double zl = c.slider.thickness_m;
+    out.shear_force_x_N = fx;
+    out.shear_force_y_N = fy;
+    out.shear_pitch_moment_Nm = -zl * fx;
+    out.shear_roll_moment_Nm = -zl * fy;
+  }
+
   /// Loads of the current P and h_cv at attitude a.
   AttitudeLoads loads_at(const Attitude& a) {
     AttitudeLoads out;
     out.air = reducer.reduce(P, xg, yg);
+    if (op.rpm > 0.0) air_shear(out);
     out.contact = contact->evaluate(h_cv, clr, xg, yg, c.slider.thickness_m, op.skew_rad,
                                     friction_coefficient(), pc);
     const Suspension& s = c.suspension;
@@ -170,10 +207,10 @@ struct AttitudeSolver::Impl {
       out.roll_torque_Nm = s.roll_torque_Nm;
     }
     const double F = out.air.force_N + out.contact.force_N;
-    const double Mp = out.air.pitch_moment_Nm + out.contact.pitch_moment_Nm +
-                      out.contact.friction_pitch_moment_Nm;
-    const double Mr = out.air.roll_moment_Nm + out.contact.roll_moment_Nm +
-                      out.contact.friction_roll_moment_Nm;
+    const double Mp = out.air.pitch_moment_Nm + out.shear_pitch_moment_Nm +
+                      out.contact.pitch_moment_Nm + out.contact.friction_pitch_moment_Nm;
+    const double Mr = out.air.roll_moment_Nm + out.shear_roll_moment_Nm +
+                      out.contact.roll_moment_Nm + out.contact.friction_roll_moment_Nm;
     out.residual[0] = (F - preload) / preload;
     out.residual[1] = (Mp + out.pitch_torque_Nm) / (preload * L);
     out.residual[2] = (Mr + out.roll_torque_Nm) / (preload * L);
@@ -182,8 +219,10 @@ struct AttitudeSolver::Impl {
 
   static std::array<double, 3> totals(const AttitudeLoads& l) {
     return {l.air.force_N + l.contact.force_N,
-            l.air.pitch_moment_Nm + l.contact.pitch_moment_Nm + l.contact.friction_pitch_moment_Nm,
-            l.air.roll_moment_Nm + l.contact.roll_moment_Nm + l.contact.friction_roll_moment_Nm};
+            l.air.pitch_moment_Nm + l.shear_pitch_moment_Nm + l.contact.pitch_moment_Nm +
+                l.contact.friction_pitch_moment_Nm,
+            l.air.roll_moment_Nm + l.shear_roll_moment_Nm + l.contact.roll_moment_Nm +
+                l.contact.friction_roll_moment_Nm};
   }
 
   double least_solver_spacing(const Attitude& a) const {

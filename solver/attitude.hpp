@@ -57,6 +57,12 @@ struct AttitudeLoads {
   AirForces air;
   ContactForces contact;
   double pitch_torque_Nm = 0.0, roll_torque_Nm = 0.0;  ///< suspension torques applied
+  /// Air shear on the ABS (Poiseuille -(h/2) grad p plus Couette mu U / (h + 2 a lambda_a),
+  /// CML Air's shear formulas) and its moments about the load point, which sits the slider
+  /// thickness zl above the ABS (CML: zl is the arm of the friction and shear moments). Same sign
+  /// conventions as the air moments: a drag toward the trailing edge lowers the pitch.
+  double shear_force_x_N = 0.0, shear_force_y_N = 0.0;
+  double shear_pitch_moment_Nm = 0.0, shear_roll_moment_Nm = 0.0;
   std::array<double, 3> residual{0, 0, 0};             ///< r_F, r_p, r_r (see above)
   double error() const;  ///< |r_F| + |r_p| + |r_r|, CML's measure
 };

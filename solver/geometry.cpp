@@ -178,6 +178,24 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
           break;
         }
       }
+      if (nxt >= 0 && edge_index[nxt] < 0) {
+        const Vec2& a = r.vertices_m[nxt];
+        const Vec2& b = r.vertices_m[(nxt + 1) % nv];
+        const double l = std::hypot(b.x - a.x, b.y - a.y);
+        e.clip_end = true;
+        e.clip_next_ux = (b.x - a.x) / l, e.clip_next_uy = (b.y - a.y) / l;
+        const double s = e.clip_next_ux * (e.ay - e.by) - e.clip_next_uy * (e.ax - e.bx);
+        e.clip_end_sign = s >= 0.0 ? 1.0 : -1.0;
+      }
+      if (prv >= 0 && edge_index[prv] < 0) {
+        const Vec2& a = r.vertices_m[prv];
+        const Vec2& b = r.vertices_m[(prv + 1) % nv];
+        const double l = std::hypot(b.x - a.x, b.y - a.y);
+        e.clip_start = true;
+        e.clip_prev_ux = (b.x - a.x) / l, e.clip_prev_uy = (b.y - a.y) / l;
+        const double s = e.clip_prev_ux * (e.by - e.ay) - e.clip_prev_uy * (e.bx - e.ax);
+        e.clip_start_sign = s >= 0.0 ? 1.0 : -1.0;
+      }
       if (nxt >= 0 && edge_index[nxt] >= 0) {
         const WallEdge& n = wall_edges_[edge_index[nxt]];
         e.next_ux = n.ux, e.next_uy = n.uy;
@@ -298,18 +316,29 @@ void SliderShape::recess_row(double y, const double* xs, int n, double* out, int
       const double sd = px * e.nx + py * e.ny;
       // Perpendicular distance in the edge's strip; distance to the vertex in the wedge of a
       // rounded convex corner.
+      const double qx = xs[i] - e.bx, qy = y - e.by;
+      if (e.clip_end && (e.clip_next_ux * qy - e.clip_next_uy * qx) * e.clip_end_sign < 0.0) continue;
+      if (e.clip_start && (e.clip_prev_ux * py - e.clip_prev_uy * px) * e.clip_start_sign < 0.0)
+        continue;
       double d;
       if (t >= 0.0 && t <= e.len) {
         if (sd < 0.0) continue;
         d = sd;
       } else if (t > e.len) {
-        if (!e.round_end) continue;
-        const double qx = xs[i] - e.bx, qy = y - e.by;
-        if (qx * e.next_ux + qy * e.next_uy >= 0.0) continue;
+        if (e.clip_end) {
+          if (sd < 0.0) continue;
+        } else {
+          if (!e.round_end) continue;
+          if (qx * e.next_ux + qy * e.next_uy >= 0.0) continue;
+        }
         d = std::sqrt(qx * qx + qy * qy);
       } else {
-        if (!e.round_start) continue;
-        if (px * e.prev_ux + py * e.prev_uy <= 0.0) continue;
+        if (e.clip_start) {
+          if (sd < 0.0) continue;
+        } else {
+          if (!e.round_start) continue;
+          if (px * e.prev_ux + py * e.prev_uy <= 0.0) continue;
+        }
         d = std::sqrt(px * px + py * py);
       }
       if (d > dmax) continue;

@@ -66,6 +66,12 @@ class SliderShape {
     double nx, ny;          ///< outward unit normal
     double prev_ux, prev_uy, next_ux, next_uy;
     bool round_start, round_end;  ///< convex vertex shared with another flagged edge
+    /// The neighbour edge at the start (end) has no wall profile: the band stops at that
+    /// neighbour's line (CML Air mitres each band end against the neighbour's offset line, at
+    /// distance 0 for an unflagged edge), on the side where the edge itself lies.
+    bool clip_start = false, clip_end = false;
+    double clip_prev_ux = 0.0, clip_prev_uy = 0.0, clip_next_ux = 0.0, clip_next_uy = 0.0;
+    double clip_start_sign = 1.0, clip_end_sign = 1.0;
     double x0, x1, y0, y1;        ///< bounding box of the band (edge grown by the band width)
   };
 

@@ -56,11 +56,11 @@ void balance_at_convergence() {
   const AttitudeLoads l = s.evaluate(r.attitude);
   const double F = air.force_N + l.contact.force_N;
   EXPECT_NEAR(F, f0, 1e-6 * f0);
-  EXPECT_NEAR(air.pitch_moment_Nm + l.contact.pitch_moment_Nm + l.contact.friction_pitch_moment_Nm +
-                  c.suspension.pitch_torque_Nm,
+  EXPECT_NEAR(air.pitch_moment_Nm + l.shear_pitch_moment_Nm + l.contact.pitch_moment_Nm +
+                  l.contact.friction_pitch_moment_Nm + c.suspension.pitch_torque_Nm,
               0.0, 1e-6 * f0 * L);
-  EXPECT_NEAR(air.roll_moment_Nm + l.contact.roll_moment_Nm + l.contact.friction_roll_moment_Nm +
-                  c.suspension.roll_torque_Nm,
+  EXPECT_NEAR(air.roll_moment_Nm + l.shear_roll_moment_Nm + l.contact.roll_moment_Nm +
+                  l.contact.friction_roll_moment_Nm + c.suspension.roll_torque_Nm,
               0.0, 1e-6 * f0 * L);
   // a taper-flat slider flies on positive pressure only, tens of nanometres high, leading edge up
   EXPECT_GT(r.attitude.fly_height_m, 10e-9);
@@ -150,7 +150,39 @@ void slider_that_cannot_fly_stops_with_a_message() {
 
 }  // namespace
 
+// A flat slider parallel to the disk at zero skew: P = 1 solves Reynolds exactly, so the film
+// shear is pure Couette, mu U / (h + 2 a lambda) with U_x = omega (r + y - W/2), whose mean
+// over the slider is omega r: F_x = mu omega r L W / (h + 2 a lambda), F_y = 0, and its moment
+// about the load point (zl above the ABS) lowers the pitch: M_p = -zl F_x.
+void shear_of_a_parallel_film() {
+  Case c = taper_flat(33, 25);
+  Slider& sl = c.slider;
+  sl.rails.clear();
+  sl.walls.clear();
+  sl.base_recess_m = 0.0;
+  sl.taper_length_m = sl.taper_angle_rad = 0.0;
+  sl.crown_m = sl.camber_m = sl.twist_m = 0.0;
+  OperatingPoint op = op_of(c, 5400.0);
+  op.skew_rad = 0.0;
+  AttitudeSolver s;
+  s.setup(c, op, AttitudeOptions{});
+  Attitude a;
+  a.fly_height_m = 100e-9;
+  a.pitch_rad = 0.0;
+  a.roll_rad = 0.0;
+  const AttitudeLoads l = s.evaluate(a);
+  const double omega = 2.0 * M_PI * op.rpm / 60.0, alpha = c.air.accommodation;
+  const double fx = c.air.viscosity_Pa_s * omega * op.radius_m * sl.length_m * sl.width_m /
+                    (a.fly_height_m + 2.0 * (2.0 - alpha) / alpha * c.air.mean_free_path_m);
+  EXPECT_NEAR(l.air.force_N, 0.0, 1e-9 * c.air.ambient_pressure_Pa * sl.length_m * sl.width_m);
+  EXPECT_NEAR(l.shear_force_x_N, fx, 1e-6 * fx);
+  EXPECT_NEAR(l.shear_force_y_N, 0.0, 1e-6 * fx);
+  EXPECT_NEAR(l.shear_pitch_moment_Nm, -sl.thickness_m * fx, 1e-6 * sl.thickness_m * fx);
+  EXPECT_NEAR(l.shear_roll_moment_Nm, 0.0, 1e-6 * sl.thickness_m * fx);
+}
+
 TEST(Attitude, BalanceAtConvergence) { balance_at_convergence(); }
+TEST(Attitude, ShearOfAParallelFilm) { shear_of_a_parallel_film(); }
 TEST(Attitude, FlyHeightRisesWithRpmFallsWithPreload) { fly_height_rises_with_rpm_falls_with_preload(); }
 TEST(Attitude, ZeroSpeedContactCarriesThePreload) { zero_speed_contact_carries_the_preload(); }
 TEST(Attitude, PoorInitialGuess) { poor_initial_guess_reaches_the_same_attitude(); }

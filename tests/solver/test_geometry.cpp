@@ -228,6 +228,37 @@ void wall_profile_values() {
   }
 }
 
+// A flagged edge meeting sharp (unflagged) edges at 45 degrees: the band ends on the sharp
+// neighbour's line, not on the perpendicular at the vertex (CML Air mitres each band end against
+// the neighbour's offset line, at distance 0 for a sharp edge), so no wall profile leaks past a
+// sharp edge. Chamfer (0.6, 0.2) -> (0.7, 0.3) flagged; the bottom (y = 0.2 mm) and the right
+// side (x = 0.7 mm) are sharp.
+void wall_band_ends_on_sharp_neighbours() {
+  for (int orient = 0; orient < 2; ++orient) {
+    Slider s = plain_slider(1.0 * um);
+    s.walls.push_back({{0.0, 2 * um, 5 * um}, {0.0, 0.3 * um, 0.8 * um}});
+    std::vector<Vec2> v = {{0.3 * mm, 0.2 * mm}, {0.6 * mm, 0.2 * mm}, {0.7 * mm, 0.3 * mm},
+                           {0.7 * mm, 0.5 * mm}, {0.3 * mm, 0.5 * mm}};
+    std::vector<int> w = {0, 1, 0, 0, 0};
+    if (orient == 1) {  // the same polygon clockwise: edge k runs from vertex k to k + 1
+      std::reverse(v.begin(), v.end());
+      w = {0, 0, 1, 0, 0};
+    }
+    s.rails.push_back(polygon(v, 0.0, w));
+    const double tol = 1e-9 * um, q = 1.0 / std::sqrt(2.0);
+    const Vec2 a{0.6 * mm, 0.2 * mm}, b{0.7 * mm, 0.3 * mm};
+    const Vec2 u{q, q}, n{q, -q};  // along the chamfer, outward normal
+    auto at = [&](const Vec2& o, double t, double d) {
+      return recess_at(s, o.x + t * u.x + d * n.x, o.y + t * u.y + d * n.y);
+    };
+    EXPECT_NEAR(at(a, 20 * um, 1 * um), 0.15 * um, tol);  // mid-band
+    EXPECT_NEAR(at(b, -3 * um, 1 * um), 0.15 * um, tol);  // inside x = 0.7 mm: in the band
+    EXPECT_NEAR(at(b, -1 * um, 2 * um), 1.0 * um, tol);   // beyond x = 0.7 mm: base recess
+    EXPECT_NEAR(at(a, 3 * um, 1 * um), 0.15 * um, tol);   // above y = 0.2 mm: in the band
+    EXPECT_NEAR(at(a, 1 * um, 2 * um), 1.0 * um, tol);    // below y = 0.2 mm: base recess
+  }
+}
+
 // A wall starting inside the polygon: -2 um (rail depth 0) -> 0 (0.2 um) -> 3 um (0.6 um).
 void wall_profile_inside_band() {
   for (int orient = 0; orient < 2; ++orient) {
@@ -590,6 +621,7 @@ TEST(Geometry, RailPriorityLaterWins) { rail_priority_later_wins(); }
 TEST(Geometry, PlaneRails) { plane_rails(); }
 TEST(Geometry, WallProfileValues) { wall_profile_values(); }
 TEST(Geometry, WallProfileInsideBand) { wall_profile_inside_band(); }
+TEST(Geometry, WallBandEndsOnSharpNeighbours) { wall_band_ends_on_sharp_neighbours(); }
 TEST(Geometry, Taper) { taper(); }
 TEST(Geometry, BadGeometryThrows) { bad_geometry_throws(); }
 TEST(Geometry, RasterEqualsBruteForce) { raster_equals_brute_force(); }
