@@ -100,6 +100,7 @@ struct AttitudeSolver::Impl {
   ReynoldsOptions ropt;
   std::unique_ptr<AsperityContact> contact;
   AirForceReducer reducer;
+  AirShearReducer shear;
   View2D h_cv, h_xf, h_yf, P, P_base, pc;
   LinearSolverFn linear;
   double xg = 0.0, yg = 0.0, L = 0.0, W = 0.0, preload = 0.0;
@@ -155,40 +156,15 @@ struct AttitudeSolver::Impl {
     return loads_at(a);
   }
 
-  /// Shear force of the air film on the ABS and its moments about the load point (arm zl).
-  /// Per x-face between nodes i-1 and i (CML Air's getfxp/shear): -(h/2)(p_i - p_{i-1}) dy
-  /// (pressure-driven) plus mu U_x dx dy / (h + 2 a lambda_a) (Couette with slip); y alike.
+  /// Shear force of the air film on the ABS (AirShearReducer, a Kokkos reduction) and its
+  /// moments about the load point, which sits zl (the slider thickness) above the ABS.
   void air_shear(AttitudeLoads& out) const {
-    const Grid& g = clr.grid;
-    const int nx = g.nx(), ny = g.ny();
-    auto hP = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), P);
-    auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h_xf);
-    auto hy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h_yf);
-    const double pa = c.air.ambient_pressure_Pa, mu = c.air.viscosity_Pa_s;
-    const double alpha = c.air.accommodation > 0.0 ? c.air.accommodation : 1.0;
-    const double slip = 2.0 * (2.0 - alpha) / alpha * c.air.mean_free_path_m;
-    double fx = 0.0, fy = 0.0;
-    for (int j = 0; j < ny; ++j) {
-      const double dy = g.y.cv_width(j);
-      for (int i = 1; i < nx; ++i) {
-        const double dx = g.x.node_m[i] - g.x.node_m[i - 1], h = hx(i, j);
-        const double u = disk_velocity(op, L, W, g.x.face_m[i], g.y.node_m[j]).x;
-        fx += -0.5 * h * (hP(i, j) - hP(i - 1, j)) * pa * dy + mu * u * dx * dy / (h + slip);
-      }
-    }
-    for (int j = 1; j < ny; ++j) {
-      const double dy = g.y.node_m[j] - g.y.node_m[j - 1];
-      for (int i = 0; i < nx; ++i) {
-        const double dx = g.x.cv_width(i), h = hy(i, j);
-        const double v = disk_velocity(op, L, W, g.x.node_m[i], g.y.face_m[j]).y;
-        fy += -0.5 * h * (hP(i, j) - hP(i, j - 1)) * pa * dx + mu * v * dx * dy / (h + slip);
-      }
-    }
+    const AirShear sh = shear.reduce(P, h_xf, h_yf, op);
     const double zl = c.slider.thickness_m;
-    out.shear_force_x_N = fx;
-    out.shear_force_y_N = fy;
-    out.shear_pitch_moment_Nm = -zl * fx;
-    out.shear_roll_moment_Nm = -zl * fy;
+    out.shear_force_x_N = sh.force_x_N;
+    out.shear_force_y_N = sh.force_y_N;
+    out.shear_pitch_moment_Nm = -zl * sh.force_x_N;
+    out.shear_roll_moment_Nm = -zl * sh.force_y_N;
   }
 
   /// Loads of the current P and h_cv at attitude a.
@@ -284,6 +260,7 @@ void AttitudeSolver::setup(const Case& c, const Grid& grid, const OperatingPoint
   m.ropt.throw_on_nonconvergence = true;
   m.setup_reynolds();
   m.reducer.setup(grid, c.air.ambient_pressure_Pa);
+  m.shear.setup(grid, c.air, m.L, m.W);
   m.contact = std::make_unique<AsperityContact>(c.contact, AsperityContact::kDefaultAccuracy,
                                                 c.source_file);
 

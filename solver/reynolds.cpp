@@ -510,6 +510,76 @@ AirForces AirForceReducer::reduce(ConstView2D P, double x_g_m, double y_g_m) con
   return a;
 }
 
+void AirShearReducer::setup(const Grid& grid, const Air& air, double length_m, double width_m) {
+  nx_ = grid.nx();
+  ny_ = grid.ny();
+  pa_ = air.ambient_pressure_Pa;
+  mu_ = air.viscosity_Pa_s;
+  const double alpha = air.accommodation > 0.0 ? air.accommodation : 1.0;
+  slip_ = 2.0 * (2.0 - alpha) / alpha * air.mean_free_path_m;
+  L_ = length_m;
+  W_ = width_m;
+  xn_ = View1D("liftoff::AirShear::x", nx_);
+  wx_ = View1D("liftoff::AirShear::wx", nx_);
+  yn_ = View1D("liftoff::AirShear::y", ny_);
+  wy_ = View1D("liftoff::AirShear::wy", ny_);
+  auto hx = Kokkos::create_mirror_view(xn_);
+  auto hwx = Kokkos::create_mirror_view(wx_);
+  auto hy = Kokkos::create_mirror_view(yn_);
+  auto hwy = Kokkos::create_mirror_view(wy_);
+  for (int i = 0; i < nx_; ++i) {
+    hx(i) = grid.x.node_m[i];
+    hwx(i) = grid.x.cv_width(i);
+  }
+  for (int j = 0; j < ny_; ++j) {
+    hy(j) = grid.y.node_m[j];
+    hwy(j) = grid.y.cv_width(j);
+  }
+  Kokkos::deep_copy(xn_, hx);
+  Kokkos::deep_copy(wx_, hwx);
+  Kokkos::deep_copy(yn_, hy);
+  Kokkos::deep_copy(wy_, hwy);
+  rows_ = View2D("liftoff::AirShear::rows", ny_, kAsColumns);
+  h_rows_ = HostView2D("liftoff::AirShear::rows_host", ny_, kAsColumns);
+}
+
+AirShear AirShearReducer::reduce(ConstView2D P, ConstView2D h_xface, ConstView2D h_yface,
+                                 const OperatingPoint& op) const {
+  LIFTOFF_REQUIRE(static_cast<int>(P.extent(0)) == nx_ && static_cast<int>(P.extent(1)) == ny_ &&
+                      static_cast<int>(h_xface.extent(0)) == nx_ + 1 &&
+                      static_cast<int>(h_xface.extent(1)) == ny_ &&
+                      static_cast<int>(h_yface.extent(0)) == nx_ &&
+                      static_cast<int>(h_yface.extent(1)) == ny_ + 1,
+                  "AirShearReducer: P or a face spacing has the wrong shape (call setup with the "
+                  "same grid)");
+  AirShearRows k;
+  k.P = P;
+  k.hx = h_xface;
+  k.hy = h_yface;
+  k.xn = xn_;
+  k.yn = yn_;
+  k.wx = wx_;
+  k.wy = wy_;
+  k.rows = rows_;
+  k.pa = pa_;
+  k.mu = mu_;
+  k.slip = slip_;
+  k.omega = 2.0 * M_PI * op.rpm / 60.0;  // as disk_velocity (solver/bearing.cpp)
+  k.r_sin = op.radius_m * std::sin(op.skew_rad);
+  k.r_cos = op.radius_m * std::cos(op.skew_rad);
+  k.half_L = 0.5 * L_;
+  k.half_W = 0.5 * W_;
+  k.nx = nx_;
+  Kokkos::parallel_for("liftoff::AirShear::rows", RangePolicy(0, ny_), k);
+  Kokkos::deep_copy(h_rows_, rows_);
+  AirShear s;
+  for (int j = 0; j < ny_; ++j) {
+    s.force_x_N += h_rows_(j, kAsForceX);
+    s.force_y_N += h_rows_(j, kAsForceY);
+  }
+  return s;
+}
+
 AirForces reduce_air_forces(const Grid& grid, double ambient_pressure_Pa, ConstView2D P,
                             double x_g_m, double y_g_m) {
   AirForceReducer r;

@@ -211,6 +211,31 @@ class AirForceReducer {
   int nx_ = 0, ny_ = 0;
 };
 
+/// Shear force (N) of the air film on the ABS: Poiseuille -(h/2) grad p plus Couette
+/// mu U / (h + 2 (2 - a) / a lambda_a) summed over the CV faces (CML Air's shear formulas;
+/// kernels/air_forces.hpp, AirShearRows). Positive along +x (+y).
+struct AirShear {
+  double force_x_N = 0.0, force_y_N = 0.0;
+};
+
+/// Reduction kernel for AirShear with per-row partials (deterministic for any thread count).
+class AirShearReducer {
+ public:
+  /// Allocates. length_m, width_m: the slider's (the disk velocity's reference point is its
+  /// centre, solver/bearing.hpp).
+  void setup(const Grid& grid, const Air& air, double length_m, double width_m);
+  /// P (nx, ny), face spacings h_xface (nx+1, ny) and h_yface (nx, ny+1) in m.
+  AirShear reduce(ConstView2D P, ConstView2D h_xface, ConstView2D h_yface,
+                  const OperatingPoint& op) const;
+
+ private:
+  View1D xn_, yn_, wx_, wy_;
+  View2D rows_;
+  HostView2D h_rows_;
+  double pa_ = 101325.0, mu_ = 0.0, slip_ = 0.0, L_ = 0.0, W_ = 0.0;
+  int nx_ = 0, ny_ = 0;
+};
+
 /// Convenience (allocates): forces of P on a grid.
 AirForces reduce_air_forces(const Grid& grid, double ambient_pressure_Pa, ConstView2D P,
                             double x_g_m, double y_g_m);

@@ -181,8 +181,93 @@ void shear_of_a_parallel_film() {
   EXPECT_NEAR(l.shear_roll_moment_Nm, 0.0, 1e-6 * sl.thickness_m * fx);
 }
 
+// The shear reduction kernel (AirShearReducer) against the host loop it replaced, term for
+// term the same formulas (CML Air's shear: -(h/2) dp per face plus mu U dA / (h + slip)), on a
+// graded grid with a skewed operating point and fields that vary in both directions; the two
+// differ only in the order of summation, so they agree to round-off of the sum of |terms|.
+void shear_kernel_equals_host_loop() {
+  const Case c = taper_flat();
+  const double L = c.slider.length_m, W = c.slider.width_m;
+  std::vector<double> xs, ys;
+  const int nx = 41, ny = 29;
+  for (int i = 0; i < nx; ++i) xs.push_back(L * std::pow(double(i) / (nx - 1), 1.4));
+  for (int j = 0; j < ny; ++j) ys.push_back(W * (0.5 - 0.5 * std::cos(M_PI * j / (ny - 1))));
+  Grid g;
+  g.x = make_grid_1d(xs);
+  g.y = make_grid_1d(ys);
+  g.length_m = L;
+  g.width_m = W;
+  OperatingPoint op;
+  op.radius_m = 0.021;
+  op.skew_rad = 0.23;
+  op.rpm = 7200.0;
+  View2D P("P", nx, ny), hx("hx", nx + 1, ny), hy("hy", nx, ny + 1);
+  auto hP = Kokkos::create_mirror_view(P);
+  auto hhx = Kokkos::create_mirror_view(hx);
+  auto hhy = Kokkos::create_mirror_view(hy);
+  auto spacing = [&](double x, double y) { return 20e-9 + 60e-9 * (1.0 - x / L) + 8e-9 * std::sin(7.0 * y / W); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      hP(i, j) = 1.0 + 6.0 * std::sin(M_PI * xs[i] / L) * std::sin(M_PI * ys[j] / W) *
+                           (1.0 + std::cos(9.0 * xs[i] / L));
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i <= nx; ++i) hhx(i, j) = spacing(g.x.face_m[i], ys[j]);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i < nx; ++i) hhy(i, j) = spacing(xs[i], g.y.face_m[j]);
+  Kokkos::deep_copy(P, hP);
+  Kokkos::deep_copy(hx, hhx);
+  Kokkos::deep_copy(hy, hhy);
+  AirShearReducer red;
+  red.setup(g, c.air, L, W);
+  const AirShear k = red.reduce(P, hx, hy, op);
+  // reference: the host loop of the first implementation (solver/attitude.cpp, 010e434)
+  const double pa = c.air.ambient_pressure_Pa, mu = c.air.viscosity_Pa_s;
+  const double alpha = c.air.accommodation > 0.0 ? c.air.accommodation : 1.0;
+  const double slip = 2.0 * (2.0 - alpha) / alpha * c.air.mean_free_path_m;
+  double fx = 0.0, fy = 0.0, ax = 0.0, ay = 0.0, px = 0.0, py = 0.0;  // px, py: see below
+  for (int j = 0; j < ny; ++j) {
+    const double dy = g.y.cv_width(j);
+    for (int i = 1; i < nx; ++i) {
+      const double dx = xs[i] - xs[i - 1], h = hhx(i, j);
+      const double u = disk_velocity(op, L, W, g.x.face_m[i], ys[j]).x;
+      const double tp = -0.5 * h * (hP(i, j) - hP(i - 1, j)) * pa * dy;
+      const double tc = mu * u * dx * dy / (h + slip);
+      fx += tp + tc;
+      ax += std::fabs(tp) + std::fabs(tc);
+      px += std::fabs(tp);
+    }
+  }
+  for (int j = 1; j < ny; ++j) {
+    const double dy = ys[j] - ys[j - 1];
+    for (int i = 0; i < nx; ++i) {
+      const double dx = g.x.cv_width(i), h = hhy(i, j);
+      const double v = disk_velocity(op, L, W, xs[i], g.y.face_m[j]).y;
+      const double tp = -0.5 * h * (hP(i, j) - hP(i, j - 1)) * pa * dx;
+      const double tc = mu * v * dx * dy / (h + slip);
+      fy += tp + tc;
+      ay += std::fabs(tp) + std::fabs(tc);
+      py += std::fabs(tp);
+    }
+  }
+  // both parts carry weight in this field (px, py: sums of |pressure-driven terms|), so the
+  // check below is blind to neither; and the sums do not cancel to round-off
+  EXPECT_GT(px, 0.01 * ax);
+  EXPECT_GT(ax - px, 0.01 * ax);
+  EXPECT_GT(py, 0.01 * ay);
+  EXPECT_GT(ay - py, 0.01 * ay);
+  EXPECT_GT(std::fabs(fx), 1e-6 * ax);
+  EXPECT_GT(std::fabs(fy), 1e-6 * ay);
+  EXPECT_NEAR(k.force_x_N, fx, 1e-13 * ax);
+  EXPECT_NEAR(k.force_y_N, fy, 1e-13 * ay);
+  // deterministic: the same answer bit for bit on a second call
+  const AirShear k2 = red.reduce(P, hx, hy, op);
+  EXPECT_EQ(k2.force_x_N, k.force_x_N);
+  EXPECT_EQ(k2.force_y_N, k.force_y_N);
+}
+
 TEST(Attitude, BalanceAtConvergence) { balance_at_convergence(); }
 TEST(Attitude, ShearOfAParallelFilm) { shear_of_a_parallel_film(); }
+TEST(Attitude, ShearKernelEqualsHostLoop) { shear_kernel_equals_host_loop(); }
 TEST(Attitude, FlyHeightRisesWithRpmFallsWithPreload) { fly_height_rises_with_rpm_falls_with_preload(); }
 TEST(Attitude, ZeroSpeedContactCarriesThePreload) { zero_speed_contact_carries_the_preload(); }
 TEST(Attitude, PoorInitialGuess) { poor_initial_guess_reaches_the_same_attitude(); }
