@@ -64,15 +64,32 @@ KOKKOS_INLINE_FUNCTION void scheme_function(int scheme, double pe, double& A, do
 
 /// Flux from L to R through one face and its derivatives.
 /// lam: bearing number normal to the face; len: face length; geo = len / delta (nondim.).
+/// Face coefficient Gamma_f = Q̂(P_f H_f) P_f H_f^3 at the mean face spacing H_f, or, with
+/// extremes (CML Air's face rule), the mean of Q̂ P_f H^3 over the face's shallowest and deepest
+/// spacing, Gamma_f = P_f (Q̂(P_f H_lo) H_lo^3 + Q̂(P_f H_hi) H_hi^3) / 2. The Couette part
+/// (F = lam H_f len) uses the mean spacing either way.
 KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
                                                double PL, double PR, double Hf, double lam,
                                                double len, double geo, double& J, double& dJdL,
-                                               double& dJdR) {
+                                               double& dJdR, bool extremes = false,
+                                               double Hlo = 0.0, double Hhi = 0.0) {
   const double Pf = 0.5 * (PL + PR);
-  double q, g;
-  ff.evaluate(Pf * Hf, q, g);
-  const double H3 = Hf * Hf * Hf;
-  const double D = geo * q * Pf * H3;
+  double q, g, H3, D;
+  if (!extremes) {
+    ff.evaluate(Pf * Hf, q, g);
+    H3 = Hf * Hf * Hf;
+    D = geo * q * Pf * H3;
+  } else {
+    double q1, g1, q2, g2;
+    ff.evaluate(Pf * Hlo, q1, g1);
+    ff.evaluate(Pf * Hhi, q2, g2);
+    const double l3 = Hlo * Hlo * Hlo, u3 = Hhi * Hhi * Hhi;
+    // written as q H3 with H3 = 1 so that the Newton term below, g H3, is the mean of g H^3
+    q = 0.5 * (q1 * l3 + q2 * u3);
+    g = 0.5 * (g1 * l3 + g2 * u3);
+    H3 = 1.0;
+    D = geo * q * Pf;
+  }
   const double F = lam * Hf * len;
   const double pe = D > 0.0 ? kmath::fabs(F) / D : 1e300;
   double A, B;
@@ -93,20 +110,31 @@ KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int s
 /// Jy, dLy, dRy (J, dJ/dP_L, dJ/dP_R of reynolds_face_flux, L the lower index). Boundary faces
 /// (i = 0, nx; j = 0, ny) are not touched: no node's residual uses them. Run over
 /// (nx + 1) x (ny + 1). Without derivatives (a residual alone) only Jx, Jy are written.
+/// extremes: CML's face rule (reynolds_face_flux), with the face's shallowest and deepest
+/// spacing h_f + lo_x(i, j) and h_f + hi_x(i, j) (m; lo <= 0 <= hi, attitude independent:
+/// Clearance's recess extremes about the face mean), likewise lo_y, hi_y. A shallowest spacing
+/// is kept at or above 1e-3 h_f (a face point on the disk) so that Q̂ stays defined.
 struct ReynoldsFaceFluxes {
   FlowFactorDevice ff;
   ConstView2D P, h_xf, h_yf;
   ConstView2D lam_x, lam_y, len_x, geo_x, len_y, geo_y;
+  ConstView2D lo_x, hi_x, lo_y, hi_y;  ///< used only with extremes
   View2D Jx, dLx, dRx, Jy, dLy, dRy;
   double inv_hm = 1.0;
   int nx = 0, ny = 0, scheme = kPowerLaw;
-  bool newton = true, derivatives = true;
+  bool newton = true, derivatives = true, extremes = false;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
     double J, dL, dR;
     if (i >= 1 && i < nx && j < ny) {
-      reynolds_face_flux(ff, scheme, newton, P(i - 1, j), P(i, j), h_xf(i, j) * inv_hm,
-                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR);
+      const double h = h_xf(i, j);
+      double Hlo = 0.0, Hhi = 0.0;
+      if (extremes) {
+        Hlo = kmath::fmax(h + lo_x(i, j), 1e-3 * h) * inv_hm;
+        Hhi = (h + hi_x(i, j)) * inv_hm;
+      }
+      reynolds_face_flux(ff, scheme, newton, P(i - 1, j), P(i, j), h * inv_hm,
+                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR, extremes, Hlo, Hhi);
       Jx(i, j) = J;
       if (derivatives) {
         dLx(i, j) = dL;
@@ -114,8 +142,14 @@ struct ReynoldsFaceFluxes {
       }
     }
     if (j >= 1 && j < ny && i < nx) {
-      reynolds_face_flux(ff, scheme, newton, P(i, j - 1), P(i, j), h_yf(i, j) * inv_hm,
-                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR);
+      const double h = h_yf(i, j);
+      double Hlo = 0.0, Hhi = 0.0;
+      if (extremes) {
+        Hlo = kmath::fmax(h + lo_y(i, j), 1e-3 * h) * inv_hm;
+        Hhi = (h + hi_y(i, j)) * inv_hm;
+      }
+      reynolds_face_flux(ff, scheme, newton, P(i, j - 1), P(i, j), h * inv_hm,
+                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR, extremes, Hlo, Hhi);
       Jy(i, j) = J;
       if (derivatives) {
         dLy(i, j) = dL;

@@ -135,6 +135,8 @@ struct AttitudeSolver::Impl {
     if (tolerance_override > 0.0) o.tolerance = tolerance_override;
     rey.setup(clr.grid, ff, compute_bearing_numbers(clr.grid, c.air, c.reference_height_m, op),
               c.reference_height_m, o);
+    if (c.numerics.face_rule == FaceRule::CmlExtremes)
+      rey.set_face_extremes(clr.xface_lo_m, clr.xface_hi_m, clr.yface_lo_m, clr.yface_hi_m);
     if (linear) rey.set_linear_solver(linear);
     if (tolerance_override > 0.0) rey.set_tolerance(tolerance_override, quadratic_stop);
   }

@@ -129,6 +129,11 @@ struct Contact {
 
 enum class DiffScheme { Upwind, Hybrid, PowerLaw, Central, Exponential };
 
+/// Reynolds face coefficient Q̂ P H^3: at the face's mean spacing (liftoff's default), or the
+/// mean of Q̂ P H^3 over the face's shallowest and deepest sampled spacing (CML Air's rule,
+/// kernels/reynolds_stencil.hpp reynolds_face_flux). TOML numerics.face_rule "mean" | "cml".
+enum class FaceRule { Mean, CmlExtremes };
+
 struct GridSection {
   double end_m = 0.0;  ///< section end position (last section ends at the slider edge)
   int end_index = 0;   ///< index of the last node of the section
@@ -165,6 +170,7 @@ inline void set_uniform_grid(GridSpec& g, int nx, int ny) {
 struct Numerics {
   GridSpec grid;
   DiffScheme scheme = DiffScheme::PowerLaw;
+  FaceRule face_rule = FaceRule::Mean;
   double reynolds_tolerance = 1e-7;
   double equilibrium_tolerance = 1e-4;
   int multigrid_levels = 0;  ///< 0 = as many as the grid allows

@@ -569,6 +569,8 @@ void read_numerics(Section& s, Numerics& n) {
                                    {"central", DiffScheme::Central},
                                    {"exponential", DiffScheme::Exponential}},
                                   n.scheme);
+  n.face_rule = s.choice<FaceRule>(
+      "face_rule", {{"mean", FaceRule::Mean}, {"cml", FaceRule::CmlExtremes}}, n.face_rule);
   n.reynolds_tolerance = s.number_or("reynolds_tolerance", kSI, n.reynolds_tolerance);
   n.equilibrium_tolerance = s.number_or("equilibrium_tolerance", kSI, n.equilibrium_tolerance);
   n.multigrid_levels = static_cast<int>(s.integer("multigrid_levels", 0, 30).value_or(0));
@@ -965,6 +967,8 @@ std::string write_case_toml(const Case& c) {
                                                  {"power-law", DiffScheme::PowerLaw},
                                                  {"central", DiffScheme::Central},
                                                  {"exponential", DiffScheme::Exponential}}));
+  w.str("face_rule",
+        name_of<FaceRule>(n.face_rule, {{"mean", FaceRule::Mean}, {"cml", FaceRule::CmlExtremes}}));
   w.num("reynolds_tolerance", n.reynolds_tolerance, kSI);
   w.num("equilibrium_tolerance", n.equilibrium_tolerance, kSI);
   w.integer("multigrid_levels", n.multigrid_levels, "0: as many as the grid allows");

@@ -398,11 +398,13 @@ struct RasterRows {
   std::vector<SliderShape::RowScratch>* scratch;
   std::vector<std::vector<double>>* row_buf;  // per chunk: values (nx s) + faces (nx + 1)
   std::vector<std::vector<int>>* own_buf;
-  std::vector<std::vector<double>>* acc_buf;  // per chunk: CV row sums (nx) + x-face sums (nx + 1)
+  // per chunk: CV row sums (nx) + x-face sums, minima and maxima (3 (nx + 1))
+  std::vector<std::vector<double>>* acc_buf;
   std::vector<double>* painted;               // (ny) x (nrails + 1) per CV row
   int chunk_rows;
   int n_items;
   HostView2D cv, xface, yface;
+  HostView2D xface_lo, xface_hi, yface_lo, yface_hi;  // extremes about the face mean
 
   void operator()(int c) const {
     const int nx = grid->nx(), ny = grid->ny(), nxs = nx * s;
@@ -420,7 +422,11 @@ struct RasterRows {
         // Row accumulators (contiguous; the LayoutRight views are strided along i).
         double* cv_row = (*acc_buf)[c].data();
         double* xf_row = cv_row + nx;
+        double* xf_min = xf_row + nx + 1;
+        double* xf_max = xf_min + nx + 1;
         std::fill(cv_row, cv_row + 2 * nx + 1, 0.0);
+        std::fill(xf_min, xf_min + nx + 1, std::numeric_limits<double>::infinity());
+        std::fill(xf_max, xf_max + nx + 1, -std::numeric_limits<double>::infinity());
         double* area = painted->data() + static_cast<size_t>(j) * nown;
         const double wy = grid->y.cv_width(j) * inv_s;
         for (int l = 0; l < s; ++l) {
@@ -445,16 +451,33 @@ struct RasterRows {
             }
           }
           shape->recess_row(y, xf, nx + 1, fval, nullptr, scr);
-          for (int i = 0; i <= nx; ++i) xf_row[i] += fval[i];
+          for (int i = 0; i <= nx; ++i) {
+            xf_row[i] += fval[i];
+            xf_min[i] = std::min(xf_min[i], fval[i]);
+            xf_max[i] = std::max(xf_max[i], fval[i]);
+          }
         }
         for (int i = 0; i < nx; ++i) cv(i, j) = cv_row[i] * inv_s2;
-        for (int i = 0; i <= nx; ++i) xface(i, j) = xf_row[i] * inv_s;
+        for (int i = 0; i <= nx; ++i) {
+          const double m = xf_row[i] * inv_s;
+          xface(i, j) = m;
+          xface_lo(i, j) = std::min(0.0, xf_min[i] - m);
+          xface_hi(i, j) = std::max(0.0, xf_max[i] - m);
+        }
       }
       shape->recess_row(grid->y.face_m[j], xsp, nxs, val, nullptr, scr);
       for (int i = 0; i < nx; ++i) {
-        double sum = 0.0;
-        for (int k = 0; k < s; ++k) sum += val[i * s + k];
-        yface(i, j) = sum * inv_s;
+        double sum = 0.0, lo = val[i * s], hi = val[i * s];
+        for (int k = 0; k < s; ++k) {
+          const double v = val[i * s + k];
+          sum += v;
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+        const double m = sum * inv_s;
+        yface(i, j) = m;
+        yface_lo(i, j) = std::min(0.0, lo - m);
+        yface_hi(i, j) = std::max(0.0, hi - m);
       }
     }
   }
@@ -538,6 +561,10 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
       Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_xface"), nx + 1, ny);
   c.h_recess_yface = HostView2D(
       Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_yface"), nx, ny + 1);
+  HostView2D h_xlo(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::xface_lo"), nx + 1, ny);
+  HostView2D h_xhi(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::xface_hi"), nx + 1, ny);
+  HostView2D h_ylo(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::yface_lo"), nx, ny + 1);
+  HostView2D h_yhi(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::yface_hi"), nx, ny + 1);
 
   const std::vector<double> xs = sample_positions(grid.x, s);
   const std::vector<double> ys = sample_positions(grid.y, s);
@@ -550,14 +577,14 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   std::vector<SliderShape::RowScratch> scratch(n_chunks);
   std::vector<std::vector<double>> row_buf(n_chunks, std::vector<double>(nx * s + nx + 1));
   std::vector<std::vector<int>> own_buf(n_chunks, std::vector<int>(nx * s));
-  std::vector<std::vector<double>> acc_buf(n_chunks, std::vector<double>(2 * nx + 1));
+  std::vector<std::vector<double>> acc_buf(n_chunks, std::vector<double>(4 * nx + 3));
   for (auto& sc : scratch) sc.reserve(nx * s + nx + 1, shape.max_vertices());
   std::vector<double> painted(static_cast<size_t>(ny) * nown, 0.0);
 
   RasterRows f{
       &shape,          &grid,    s,        &xs,        &ys,     &scratch,      &row_buf,
       &own_buf,        &acc_buf, &painted, chunk_rows, n_items, c.h_recess_cv, c.h_recess_xface,
-      c.h_recess_yface};
+      c.h_recess_yface, h_xlo,   h_xhi,    h_ylo,      h_yhi};
   Kokkos::parallel_for(
       "liftoff::build_clearance::rows",
       Kokkos::RangePolicy<HostExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, n_chunks), f);
@@ -572,6 +599,10 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   to_device(c.recess_cv, c.h_recess_cv, "liftoff::Clearance::recess_cv");
   to_device(c.recess_xface, c.h_recess_xface, "liftoff::Clearance::recess_xface");
   to_device(c.recess_yface, c.h_recess_yface, "liftoff::Clearance::recess_yface");
+  to_device(c.xface_lo_m, h_xlo, "liftoff::Clearance::xface_lo");
+  to_device(c.xface_hi_m, h_xhi, "liftoff::Clearance::xface_hi");
+  to_device(c.yface_lo_m, h_ylo, "liftoff::Clearance::yface_lo");
+  to_device(c.yface_hi_m, h_yhi, "liftoff::Clearance::yface_hi");
   std::vector<double> cx(nx), wx(nx), cy(ny), wy(ny);
   for (int i = 0; i < nx; ++i) cx[i] = grid.x.cv_centre(i), wx[i] = grid.x.cv_width(i);
   for (int j = 0; j < ny; ++j) cy[j] = grid.y.cv_centre(j), wy[j] = grid.y.cv_width(j);

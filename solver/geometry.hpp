@@ -103,6 +103,13 @@ struct Clearance {
   View2D recess_xface;
   /// (nx, ny+1): mean recess along the y-face at yf[j] over [xf[i], xf[i+1]].
   View2D recess_yface;
+  /// The face's shallowest and deepest recess about its mean, over the same samples (m):
+  /// xface_lo_m = min - recess_xface <= 0, xface_hi_m = max - recess_xface >= 0 (nx+1, ny),
+  /// likewise yface_lo_m, yface_hi_m (nx, ny+1): attitude independent. For CML's face rule
+  /// (ReynoldsSolver::set_face_extremes) the face's shallowest and deepest spacing are taken as
+  /// h_face + lo and h_face + hi, the reference plane at the face centre: its linear variation
+  /// along the face (pitch or roll times the face length) is left out.
+  View2D xface_lo_m, xface_hi_m, yface_lo_m, yface_hi_m;
   /// Control-volume centres and widths (m): plane averages over a CV equal the plane at its centre.
   View1D cv_centre_x_m, cv_centre_y_m, cv_width_x_m, cv_width_y_m;
   /// Control-volume face positions (m): face_x_m (nx+1) = grid.x.face_m, face_y_m (ny+1).

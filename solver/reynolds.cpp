@@ -74,6 +74,8 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
   R_ = View2D("liftoff::Reynolds::R", nx_, ny_);
   dP_ = View2D("liftoff::Reynolds::dP", nx_, ny_);
   Ptrial_ = View2D("liftoff::Reynolds::Ptrial", nx_, ny_);
+  flux_.extremes = false;  // the mean-spacing face rule until set_face_extremes
+  flux_.lo_x = flux_.hi_x = flux_.lo_y = flux_.hi_y = ConstView2D();
   flux_.Jx = View2D("liftoff::Reynolds::Jx", nx_ + 1, ny_);
   flux_.dLx = View2D("liftoff::Reynolds::dLx", nx_ + 1, ny_);
   flux_.dRx = View2D("liftoff::Reynolds::dRx", nx_ + 1, ny_);
@@ -235,6 +237,21 @@ double ReynoldsSolver::residual_l2() const {
   double s = 0.0;
   for (int j = 0; j < ny_; ++j) s += h_rows_(j);
   return std::sqrt(s);
+}
+
+void ReynoldsSolver::set_face_extremes(ConstView2D lo_x, ConstView2D hi_x, ConstView2D lo_y,
+                                       ConstView2D hi_y) {
+  auto shape = [](ConstView2D v, int n0, int n1) {
+    return static_cast<int>(v.extent(0)) == n0 && static_cast<int>(v.extent(1)) == n1;
+  };
+  LIFTOFF_REQUIRE(shape(lo_x, nx_ + 1, ny_) && shape(hi_x, nx_ + 1, ny_) &&
+                      shape(lo_y, nx_, ny_ + 1) && shape(hi_y, nx_, ny_ + 1),
+                  "ReynoldsSolver::set_face_extremes: the face extremes do not match the grid");
+  flux_.lo_x = lo_x;
+  flux_.hi_x = hi_x;
+  flux_.lo_y = lo_y;
+  flux_.hi_y = hi_y;
+  flux_.extremes = true;
 }
 
 ReynoldsSolver::Assembly ReynoldsSolver::make_assembly(ConstView2D h_cv, ConstView2D h_xface,

@@ -122,6 +122,14 @@ class ReynoldsSolver {
   SolveStats solve_transient(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
                              const TransientHistory& hist, View2D P);
 
+  /// CML Air's face rule (kernels/reynolds_stencil.hpp, reynolds_face_flux): each face's
+  /// coefficient averages Q̂ P H^3 over the face's shallowest and deepest spacing, h_f + lo and
+  /// h_f + hi (m, lo <= 0 <= hi; Clearance::xface_lo_m etc.), instead of taking Q̂ P H^3 at the
+  /// mean spacing h_f. Shapes (nx+1, ny) and (nx, ny+1). Until the next setup(), which returns
+  /// to the mean-spacing rule. No allocation.
+  void set_face_extremes(ConstView2D lo_x, ConstView2D hi_x, ConstView2D lo_y, ConstView2D hi_y);
+  bool face_extremes() const { return flux_.extremes; }
+
   /// Multiplies the bearing numbers given at setup by `scale` (they are linear in the disk
   /// speed: scale = rpm / rpm at setup). No allocation: the take-off run changes the disk speed
   /// every time step. The squeeze factor sigma_t does not depend on the speed.

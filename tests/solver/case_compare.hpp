@@ -211,6 +211,7 @@ class CaseDiff {
     d("contact.potential", ca.electrostatic_potential_V, cb.electrostatic_potential_V);
     grid(a.numerics.grid, b.numerics.grid);
     e("numerics.scheme", a.numerics.scheme, b.numerics.scheme);
+    e("numerics.face_rule", a.numerics.face_rule, b.numerics.face_rule);
     d("numerics.reynolds_tolerance", a.numerics.reynolds_tolerance, b.numerics.reynolds_tolerance);
     d("numerics.equilibrium_tolerance", a.numerics.equilibrium_tolerance,
       b.numerics.equilibrium_tolerance);

@@ -268,6 +268,7 @@ void round_trip_random_cases() {
     g.y_regions = {{r(0, 0.5) * s.width_m, r(0.5, 1.0) * s.width_m, r(1, 8)}};
     g.geometry_subsamples = 1 + trial % 8;
     c.numerics.scheme = DiffScheme::Exponential;
+    c.numerics.face_rule = trial % 2 ? FaceRule::CmlExtremes : FaceRule::Mean;
     c.numerics.reynolds_tolerance = r(1e-10, 1e-6);
     c.numerics.equilibrium_tolerance = r(1e-6, 1e-3);
     c.numerics.multigrid_levels = trial % 6;

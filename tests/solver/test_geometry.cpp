@@ -352,18 +352,44 @@ void expect_raster_equals_brute_force(const Slider& s, const Grid& g, int ns) {
       hi = std::max(hi, c.h_recess_cv(i, j));
     }
   EXPECT_GT(hi - lo, 1.0 * um);  // the slider really has structure on this grid
+  // face extremes about the face mean (CML's face rule): shallowest and deepest sample
+  auto xlo = Kokkos::create_mirror_view_and_copy(HostSpace(), c.xface_lo_m);
+  auto xhi = Kokkos::create_mirror_view_and_copy(HostSpace(), c.xface_hi_m);
+  auto ylo = Kokkos::create_mirror_view_and_copy(HostSpace(), c.yface_lo_m);
+  auto yhi = Kokkos::create_mirror_view_and_copy(HostSpace(), c.yface_hi_m);
+  int spread_x = 0, spread_y = 0;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i <= nx; ++i) {
-      double sum = 0.0;
-      for (int l = 0; l < ns; ++l) sum += recess_at(s, g.x.face_m[i], sample(g.y, j, l));
+      double sum = 0.0, mn = 1e300, mx = -1e300;
+      for (int l = 0; l < ns; ++l) {
+        const double r = recess_at(s, g.x.face_m[i], sample(g.y, j, l));
+        sum += r, mn = std::min(mn, r), mx = std::max(mx, r);
+      }
       EXPECT_NEAR(c.h_recess_xface(i, j), sum / ns, tol) << "x-face " << i << ", " << j;
+      EXPECT_NEAR(c.h_recess_xface(i, j) + xlo(i, j), mn, tol) << "x-face " << i << ", " << j;
+      EXPECT_NEAR(c.h_recess_xface(i, j) + xhi(i, j), mx, tol) << "x-face " << i << ", " << j;
+      EXPECT_LE(xlo(i, j), 0.0);
+      EXPECT_GE(xhi(i, j), 0.0);
+      spread_x += mx - mn > 0.1 * um;
     }
   for (int j = 0; j <= ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      double sum = 0.0;
-      for (int k = 0; k < ns; ++k) sum += recess_at(s, sample(g.x, i, k), g.y.face_m[j]);
+      double sum = 0.0, mn = 1e300, mx = -1e300;
+      for (int k = 0; k < ns; ++k) {
+        const double r = recess_at(s, sample(g.x, i, k), g.y.face_m[j]);
+        sum += r, mn = std::min(mn, r), mx = std::max(mx, r);
+      }
       EXPECT_NEAR(c.h_recess_yface(i, j), sum / ns, tol) << "y-face " << i << ", " << j;
+      EXPECT_NEAR(c.h_recess_yface(i, j) + ylo(i, j), mn, tol) << "y-face " << i << ", " << j;
+      EXPECT_NEAR(c.h_recess_yface(i, j) + yhi(i, j), mx, tol) << "y-face " << i << ", " << j;
+      EXPECT_LE(ylo(i, j), 0.0);
+      EXPECT_GE(yhi(i, j), 0.0);
+      spread_y += mx - mn > 0.1 * um;
     }
+  if (ns > 1) {  // some faces cross a step (with one sample a face has no spread)
+    EXPECT_GT(spread_x, 0);
+    EXPECT_GT(spread_y, 0);
+  }
   // Painted areas partition the slider.
   double total = 0.0;
   for (double a : c.painted_area_m2) total += a;

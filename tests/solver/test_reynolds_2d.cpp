@@ -526,6 +526,95 @@ void pico_forces_match_cml_air(const std::string& run, const std::string& rail) 
               st.seconds);
 }
 
+// ------------------------------------------------------------ CML's face rule
+// The face flux with CML's rule (kernels/reynolds_stencil.hpp): without slip (Q̂ = 1) and
+// without a bearing number it is J = geo P_f (H_lo^3 + H_hi^3) / 2 (P_L - P_R) exactly; with
+// second-order slip (Q̂ and d(Q̂ zeta)/dzeta depend on P) the Newton derivatives equal central
+// differences of J; with H_lo = H_hi = H_f it is the mean-spacing rule.
+void cml_face_rule_flux() {
+  const double PL = 3.7, PR = 2.1, Hf = 0.8, Hlo = 0.35, Hhi = 1.4, len = 0.02, geo = 1.7;
+  {
+    const FlowFactor ff = make_flow_factor(SlipModel::Continuum, 0.0);
+    double J, dL, dR;
+    reynolds_face_flux(ff.device, kPowerLaw, true, PL, PR, Hf, 0.0, len, geo, J, dL, dR, true, Hlo,
+                       Hhi);
+    const double Pf = 0.5 * (PL + PR), G = geo * Pf * 0.5 * (Hlo * Hlo * Hlo + Hhi * Hhi * Hhi);
+    EXPECT_NEAR(J, G * (PL - PR), 1e-14 * std::fabs(G * (PL - PR)));
+    // dJ/dP_L = G + (P_L - P_R) dG/dP_L with dG/dP_L = G / (2 P_f)
+    EXPECT_NEAR(dL, G + (PL - PR) * G / (2.0 * Pf), 1e-13 * G);
+    EXPECT_NEAR(dR, -G + (PL - PR) * G / (2.0 * Pf), 1e-13 * G);
+  }
+  const FlowFactor ff = make_flow_factor(SlipModel::SecondOrder, 0.7);
+  for (int scheme : {kPowerLaw, kExponential, kCentral}) {
+    for (double lam : {0.0, 40.0, -25.0}) {
+      auto flux = [&](double pl, double pr) {
+        double J, dL, dR;
+        reynolds_face_flux(ff.device, scheme, true, pl, pr, Hf, lam, len, geo, J, dL, dR, true, Hlo,
+                           Hhi);
+        return J;
+      };
+      double J, dL, dR;
+      reynolds_face_flux(ff.device, scheme, true, PL, PR, Hf, lam, len, geo, J, dL, dR, true, Hlo,
+                         Hhi);
+      const double e = 1e-6;
+      const double fdL = (flux(PL + e, PR) - flux(PL - e, PR)) / (2 * e);
+      const double fdR = (flux(PL, PR + e) - flux(PL, PR - e)) / (2 * e);
+      const double sc = std::fabs(dL) + std::fabs(dR);
+      EXPECT_NEAR(dL, fdL, 1e-7 * sc) << "scheme " << scheme << ", lam " << lam;
+      EXPECT_NEAR(dR, fdR, 1e-7 * sc) << "scheme " << scheme << ", lam " << lam;
+      double Jm, dLm, dRm, Je, dLe, dRe;
+      reynolds_face_flux(ff.device, scheme, true, PL, PR, Hf, lam, len, geo, Jm, dLm, dRm);
+      reynolds_face_flux(ff.device, scheme, true, PL, PR, Hf, lam, len, geo, Je, dLe, dRe, true, Hf,
+                         Hf);
+      EXPECT_NEAR(Je, Jm, 1e-14 * (std::fabs(Jm) + dLm));
+      EXPECT_NEAR(dLe, dLm, 1e-14 * std::fabs(dLm));
+      EXPECT_NEAR(dRe, dRm, 1e-14 * (std::fabs(dRm) + dLm));
+      // H_f is below the mean of H_lo and H_hi and H^3 is convex: the rule passes more flow
+      if (lam == 0.0) EXPECT_GT(J, Jm);
+    }
+  }
+}
+
+// The solver with CML's face rule: zero extremes give the mean-rule pressure (to round-off); a
+// spread on the faces changes it; extremes of the wrong shape are refused.
+void cml_face_rule_solver() {
+  const Grid g = make_grid2(49, 33);
+  const int nx = g.nx(), ny = g.ny();
+  const Spacing sp = make_spacing(g, tapered_h);
+  auto solve = [&](double spread, View2D P) {
+    ReynoldsSolver s;
+    s.setup(g, make_flow_factor(SlipModel::FukuiKaneko, 6.35),
+            uniform_bearing_numbers(g, 900.0, 150.0, 0.0), kHm);
+    if (spread >= 0.0) {
+      View2D lx("lo_x", nx + 1, ny), hx("hi_x", nx + 1, ny), ly("lo_y", nx, ny + 1),
+          hy("hi_y", nx, ny + 1);
+      Kokkos::deep_copy(lx, -spread);
+      Kokkos::deep_copy(hx, spread);
+      Kokkos::deep_copy(ly, -spread);
+      Kokkos::deep_copy(hy, spread);
+      s.set_face_extremes(lx, hx, ly, hy);
+      EXPECT_TRUE(s.face_extremes());
+      EXPECT_THROW(s.set_face_extremes(ly, hy, lx, hx), Error);
+    }
+    Kokkos::deep_copy(P, 1.0);
+    s.solve_steady(sp.cv, sp.xf, sp.yf, P);
+  };
+  View2D Pm("Pm", nx, ny), P0("P0", nx, ny), Ps("Ps", nx, ny);
+  solve(-1.0, Pm);
+  solve(0.0, P0);
+  solve(0.3 * kHm, Ps);
+  const std::vector<double> a = to_host(Pm), b = to_host(P0), c = to_host(Ps);
+  double pmax = 0.0, d0 = 0.0, ds = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    pmax = std::fmax(pmax, a[k]);
+    d0 = std::fmax(d0, std::fabs(a[k] - b[k]));
+    ds = std::fmax(ds, std::fabs(a[k] - c[k]));
+  }
+  EXPECT_GT(pmax, 1.2);
+  EXPECT_LT(d0, 1e-8 * pmax);  // both solved to the default 1e-10 relative update
+  EXPECT_GT(ds, 1e-3 * (pmax - 1.0));
+}
+
 // ------------------------------------------------------------ errors
 void errors_name_where_and_when() {
   const Grid g = make_grid2(17, 13);
@@ -629,6 +718,8 @@ TEST(Reynolds2D, PicoForcesMatchCmlAir) {
   LIFTOFF_REQUIRE_SHARED(rail, "reference/cml-samples/pico/rail.dat");
   pico_forces_match_cml_air(run, rail);
 }
+TEST(Reynolds2D, CmlFaceRuleFlux) { cml_face_rule_flux(); }
+TEST(Reynolds2D, CmlFaceRuleSolver) { cml_face_rule_solver(); }
 TEST(Reynolds2D, ErrorsNameWhereAndWhen) { errors_name_where_and_when(); }
 TEST(Reynolds2D, DeterminismWriter) { determinism_writer(); }
 TEST(Reynolds2D, SameAnswerOneAndTwoThreads) { thread_determinism(); }
