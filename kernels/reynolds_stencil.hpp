@@ -65,14 +65,16 @@ KOKKOS_INLINE_FUNCTION void scheme_function(int scheme, double pe, double& A, do
 /// Flux from L to R through one face and its derivatives.
 /// lam: bearing number normal to the face; len: face length; geo = len / delta (nondim.).
 /// Face coefficient Gamma_f = Q̂(P_f H_f) P_f H_f^3 at the mean face spacing H_f, or, with
-/// extremes (CML Air's face rule), the mean of Q̂ P_f H^3 over the face's shallowest and deepest
-/// spacing, Gamma_f = P_f (Q̂(P_f H_lo) H_lo^3 + Q̂(P_f H_hi) H_hi^3) / 2. The Couette part
-/// (F = lam H_f len) uses the mean spacing either way.
+/// extremes (CML Air's face rule), a two-point rule over the face's shallowest and deepest
+/// spacing, Gamma_f = P_f ((1 - w_hi) Q̂(P_f H_lo) H_lo^3 + w_hi Q̂(P_f H_hi) H_hi^3), whose
+/// weight w_hi = (H_f - H_lo) / (H_hi - H_lo) makes the weighted spacing the face mean H_f. The
+/// Couette part (F = lam H_f len) uses the mean spacing either way.
 KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
                                                double PL, double PR, double Hf, double lam,
                                                double len, double geo, double& J, double& dJdL,
                                                double& dJdR, bool extremes = false,
-                                               double Hlo = 0.0, double Hhi = 0.0) {
+                                               double Hlo = 0.0, double Hhi = 0.0,
+                                               double w_hi = 0.5) {
   const double Pf = 0.5 * (PL + PR);
   double q, g, H3, D;
   if (!extremes) {
@@ -85,8 +87,8 @@ KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int s
     ff.evaluate(Pf * Hhi, q2, g2);
     const double l3 = Hlo * Hlo * Hlo, u3 = Hhi * Hhi * Hhi;
     // written as q H3 with H3 = 1 so that the Newton term below, g H3, is the mean of g H^3
-    q = 0.5 * (q1 * l3 + q2 * u3);
-    g = 0.5 * (g1 * l3 + g2 * u3);
+    q = (1.0 - w_hi) * q1 * l3 + w_hi * q2 * u3;
+    g = (1.0 - w_hi) * g1 * l3 + w_hi * g2 * u3;
     H3 = 1.0;
     D = geo * q * Pf;
   }
@@ -128,13 +130,15 @@ struct ReynoldsFaceFluxes {
     double J, dL, dR;
     if (i >= 1 && i < nx && j < ny) {
       const double h = h_xf(i, j);
-      double Hlo = 0.0, Hhi = 0.0;
+      double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
       if (extremes) {
-        Hlo = kmath::fmax(h + lo_x(i, j), 1e-3 * h) * inv_hm;
-        Hhi = (h + hi_x(i, j)) * inv_hm;
+        const double lo = lo_x(i, j), hi = hi_x(i, j);
+        Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
+        Hhi = (h + hi) * inv_hm;
+        if (hi > lo) w_hi = -lo / (hi - lo);
       }
       reynolds_face_flux(ff, scheme, newton, P(i - 1, j), P(i, j), h * inv_hm,
-                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR, extremes, Hlo, Hhi);
+                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR, extremes, Hlo, Hhi, w_hi);
       Jx(i, j) = J;
       if (derivatives) {
         dLx(i, j) = dL;
@@ -143,13 +147,15 @@ struct ReynoldsFaceFluxes {
     }
     if (j >= 1 && j < ny && i < nx) {
       const double h = h_yf(i, j);
-      double Hlo = 0.0, Hhi = 0.0;
+      double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
       if (extremes) {
-        Hlo = kmath::fmax(h + lo_y(i, j), 1e-3 * h) * inv_hm;
-        Hhi = (h + hi_y(i, j)) * inv_hm;
+        const double lo = lo_y(i, j), hi = hi_y(i, j);
+        Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
+        Hhi = (h + hi) * inv_hm;
+        if (hi > lo) w_hi = -lo / (hi - lo);
       }
       reynolds_face_flux(ff, scheme, newton, P(i, j - 1), P(i, j), h * inv_hm,
-                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR, extremes, Hlo, Hhi);
+                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR, extremes, Hlo, Hhi, w_hi);
       Jy(i, j) = J;
       if (derivatives) {
         dLy(i, j) = dL;

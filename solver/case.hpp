@@ -129,9 +129,10 @@ struct Contact {
 
 enum class DiffScheme { Upwind, Hybrid, PowerLaw, Central, Exponential };
 
-/// Reynolds face coefficient Q̂ P H^3: at the face's mean spacing (liftoff's default), or the
-/// mean of Q̂ P H^3 over the face's shallowest and deepest sampled spacing (CML Air's rule,
-/// kernels/reynolds_stencil.hpp reynolds_face_flux). TOML numerics.face_rule "mean" | "cml".
+/// Reynolds face coefficient Q̂ P H^3: at the face's mean spacing (liftoff's default for TOML
+/// cases), or CML Air's two-point rule over the face's shallowest and deepest sampled spacing,
+/// weighted so that the weighted spacing is the face mean (kernels/reynolds_stencil.hpp
+/// reynolds_face_flux; the default for CML run.dat input). TOML numerics.face_rule "mean" | "cml".
 enum class FaceRule { Mean, CmlExtremes };
 
 struct GridSection {

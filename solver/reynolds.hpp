@@ -123,9 +123,10 @@ class ReynoldsSolver {
                              const TransientHistory& hist, View2D P);
 
   /// CML Air's face rule (kernels/reynolds_stencil.hpp, reynolds_face_flux): each face's
-  /// coefficient averages Q̂ P H^3 over the face's shallowest and deepest spacing, h_f + lo and
-  /// h_f + hi (m, lo <= 0 <= hi; Clearance::xface_lo_m etc.), instead of taking Q̂ P H^3 at the
-  /// mean spacing h_f. Shapes (nx+1, ny) and (nx, ny+1). Until the next setup(), which returns
+  /// coefficient is a two-point rule for Q̂ P H^3 at the face's shallowest and deepest spacing,
+  /// h_f + lo and h_f + hi (m, lo <= 0 <= hi; Clearance::xface_lo_m etc.), with weights
+  /// hi / (hi - lo) and -lo / (hi - lo) that reproduce the mean spacing h_f, instead of taking
+  /// Q̂ P H^3 at h_f. Shapes (nx+1, ny) and (nx, ny+1). Until the next setup(), which returns
   /// to the mean-spacing rule. No allocation.
   void set_face_extremes(ConstView2D lo_x, ConstView2D hi_x, ConstView2D lo_y, ConstView2D hi_y);
   bool face_extremes() const { return flux_.extremes; }

@@ -75,7 +75,8 @@ void pico_agrees_with_cml_air() {
   EXPECT_LT(r.poi_spacing_m[1], r.poi_spacing_m[2]);
 }
 
-/// Uniform 193^2 against CML Air's uniform 193^2 run (6.905 nm, 122.31 urad, minimum 2.434 nm).
+/// Uniform 193^2 against CML Air's uniform 193^2 run (6.905 nm, 122.31 urad, minimum 2.434 nm),
+/// with issue #5's tolerances.
 void pico_uniform_agrees_with_cml_uniform() {
   LIFTOFF_REQUIRE_SHARED(run_dat, "reference/cml-samples/pico/run.dat");
   const PicoRun& run = pico_193(false);
@@ -84,6 +85,7 @@ void pico_uniform_agrees_with_cml_uniform() {
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_EQ(r.grid_adaptations, 0);
   EXPECT_NEAR(r.attitude.fly_height_m * 1e9, 6.905, 0.02 * 6.905);
+  EXPECT_NEAR(r.attitude.pitch_rad * 1e6, 122.31, 0.03 * 122.31);
   EXPECT_NEAR(r.min_spacing_m * 1e9, 2.434, 0.05 * 2.434);
 }
 
@@ -128,7 +130,7 @@ void pico_converges_at_2000_rpm() {
 
 TEST(PicoCml, ConvergesAt2000Rpm) { pico_converges_at_2000_rpm(); }
 TEST(PicoCml, AdaptedFlyHeightMinSpacingRollStiffness) { pico_agrees_with_cml_air(); }
-TEST(PicoCml, UniformFlyHeightMinSpacing) { pico_uniform_agrees_with_cml_uniform(); }
+TEST(PicoCml, UniformFlyHeightPitchMinSpacing) { pico_uniform_agrees_with_cml_uniform(); }
 TEST(PicoCml, DISABLED_PitchStiffness) { pico_pitch_stiffness(); }
 
 }  // namespace liftoff

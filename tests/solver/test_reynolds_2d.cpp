@@ -528,17 +528,20 @@ void pico_forces_match_cml_air(const std::string& run, const std::string& rail) 
 
 // ------------------------------------------------------------ CML's face rule
 // The face flux with CML's rule (kernels/reynolds_stencil.hpp): without slip (Q̂ = 1) and
-// without a bearing number it is J = geo P_f (H_lo^3 + H_hi^3) / 2 (P_L - P_R) exactly; with
+// without a bearing number it is J = geo P_f ((1 - w) H_lo^3 + w H_hi^3) (P_L - P_R) exactly,
+// with the weight w = (H_f - H_lo) / (H_hi - H_lo) that reproduces the mean spacing; with
 // second-order slip (Q̂ and d(Q̂ zeta)/dzeta depend on P) the Newton derivatives equal central
 // differences of J; with H_lo = H_hi = H_f it is the mean-spacing rule.
 void cml_face_rule_flux() {
   const double PL = 3.7, PR = 2.1, Hf = 0.8, Hlo = 0.35, Hhi = 1.4, len = 0.02, geo = 1.7;
+  const double w = (Hf - Hlo) / (Hhi - Hlo);
   {
     const FlowFactor ff = make_flow_factor(SlipModel::Continuum, 0.0);
     double J, dL, dR;
     reynolds_face_flux(ff.device, kPowerLaw, true, PL, PR, Hf, 0.0, len, geo, J, dL, dR, true, Hlo,
-                       Hhi);
-    const double Pf = 0.5 * (PL + PR), G = geo * Pf * 0.5 * (Hlo * Hlo * Hlo + Hhi * Hhi * Hhi);
+                       Hhi, w);
+    const double Pf = 0.5 * (PL + PR),
+                 G = geo * Pf * ((1.0 - w) * Hlo * Hlo * Hlo + w * Hhi * Hhi * Hhi);
     EXPECT_NEAR(J, G * (PL - PR), 1e-14 * std::fabs(G * (PL - PR)));
     // dJ/dP_L = G + (P_L - P_R) dG/dP_L with dG/dP_L = G / (2 P_f)
     EXPECT_NEAR(dL, G + (PL - PR) * G / (2.0 * Pf), 1e-13 * G);
@@ -550,12 +553,12 @@ void cml_face_rule_flux() {
       auto flux = [&](double pl, double pr) {
         double J, dL, dR;
         reynolds_face_flux(ff.device, scheme, true, pl, pr, Hf, lam, len, geo, J, dL, dR, true, Hlo,
-                           Hhi);
+                           Hhi, w);
         return J;
       };
       double J, dL, dR;
       reynolds_face_flux(ff.device, scheme, true, PL, PR, Hf, lam, len, geo, J, dL, dR, true, Hlo,
-                         Hhi);
+                         Hhi, w);
       const double e = 1e-6;
       const double fdL = (flux(PL + e, PR) - flux(PL - e, PR)) / (2 * e);
       const double fdR = (flux(PL, PR + e) - flux(PL, PR - e)) / (2 * e);
@@ -569,7 +572,7 @@ void cml_face_rule_flux() {
       EXPECT_NEAR(Je, Jm, 1e-14 * (std::fabs(Jm) + dLm));
       EXPECT_NEAR(dLe, dLm, 1e-14 * std::fabs(dLm));
       EXPECT_NEAR(dRe, dRm, 1e-14 * (std::fabs(dRm) + dLm));
-      // H_f is below the mean of H_lo and H_hi and H^3 is convex: the rule passes more flow
+      // the weights keep the mean spacing H_f and H^3 is convex (Jensen): more flow
       if (lam == 0.0) EXPECT_GT(J, Jm);
     }
   }
