@@ -131,14 +131,16 @@ struct ReynoldsFaceFluxes {
     if (i >= 1 && i < nx && j < ny) {
       const double h = h_xf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
+      bool spread = false;  // a face inside one rail (lo = hi = 0) takes the mean rule: one Q̂
       if (extremes) {
         const double lo = lo_x(i, j), hi = hi_x(i, j);
+        spread = hi > lo;
         Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
         Hhi = (h + hi) * inv_hm;
-        if (hi > lo) w_hi = -lo / (hi - lo);
+        if (spread) w_hi = -lo / (hi - lo);
       }
       reynolds_face_flux(ff, scheme, newton, P(i - 1, j), P(i, j), h * inv_hm,
-                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR, extremes, Hlo, Hhi, w_hi);
+                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
       Jx(i, j) = J;
       if (derivatives) {
         dLx(i, j) = dL;
@@ -148,14 +150,16 @@ struct ReynoldsFaceFluxes {
     if (j >= 1 && j < ny && i < nx) {
       const double h = h_yf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
+      bool spread = false;  // a face inside one rail (lo = hi = 0) takes the mean rule: one Q̂
       if (extremes) {
         const double lo = lo_y(i, j), hi = hi_y(i, j);
+        spread = hi > lo;
         Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
         Hhi = (h + hi) * inv_hm;
-        if (hi > lo) w_hi = -lo / (hi - lo);
+        if (spread) w_hi = -lo / (hi - lo);
       }
       reynolds_face_flux(ff, scheme, newton, P(i, j - 1), P(i, j), h * inv_hm,
-                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR, extremes, Hlo, Hhi, w_hi);
+                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
       Jy(i, j) = J;
       if (derivatives) {
         dLy(i, j) = dL;

@@ -74,6 +74,150 @@ void raw_gradient(const Grid& g, const HostView2D& f, int axis, bool use_max,
   }
 }
 
+// n nodes on [0, extent] that split the integral of the density d (sampled at the sorted
+// positions s, s.front() = 0, s.back() = extent, linear between samples) into equal parts: the
+// cumulative trapezoid integral is inverted exactly on each piece (a quadratic).
+std::vector<double> equidistribute(const std::vector<double>& s, const std::vector<double>& d,
+                                   int n, double extent_m) {
+  const int ms = static_cast<int>(s.size()) - 1;
+  std::vector<double> cum(ms + 1, 0.0);
+  for (int i = 1; i <= ms; ++i) cum[i] = cum[i - 1] + 0.5 * (d[i - 1] + d[i]) * (s[i] - s[i - 1]);
+  const double total = cum[ms];
+  std::vector<double> x(n);
+  x[0] = 0.0;
+  x[n - 1] = extent_m;
+  int seg = 0;
+  for (int j = 1; j + 1 < n; ++j) {
+    const double target = total * static_cast<double>(j) / (n - 1);
+    while (seg + 1 < ms && cum[seg + 1] < target) ++seg;
+    // Inside [s_seg, s_seg+1] the density is linear: solve the quadratic for the position.
+    const double h = s[seg + 1] - s[seg], d0 = d[seg], d1 = d[seg + 1];
+    const double need = target - cum[seg];
+    const double slope = (d1 - d0) / h;
+    double t;
+    if (std::fabs(slope) * h < 1e-12 * (d0 + d1))
+      t = need / d0;
+    else
+      t = (-d0 + std::sqrt(std::max(0.0, d0 * d0 + 2.0 * slope * need))) / slope;
+    x[j] = s[seg] + std::clamp(t, 0.0, h);
+  }
+  return x;
+}
+
+// ---- CML Air's rule (docs/grid-adaptation.md, "CML's rule")
+
+// Samples of the density on the axis for the smoothing: uniform, as many as CML takes.
+constexpr int kCmlSamples = 1001;
+
+// Raw density at every node of one axis, in units of the slider length L: the change of the
+// node field f across the cell below the node (above it at the first node), combined over the
+// interior lines across the axis (eps + sum, or max(eps, max)), divided by the span of the
+// node's two cells (its one cell at the ends).
+std::vector<double> cml_node_density(const Grid& g, const HostView2D& f, int axis, bool use_max,
+                                     double eps, double L) {
+  const Grid1D& along = axis == 0 ? g.x : g.y;
+  const int n = along.size(), m = axis == 0 ? g.ny() : g.nx();
+  std::vector<double> d(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const int lo = i == 0 ? 0 : i - 1, hi = i == 0 ? 1 : i;
+    double acc = use_max ? 0.0 : eps;
+    for (int l = 1; l + 1 < m; ++l) {
+      const double df = std::fabs(axis == 0 ? f(hi, l) - f(lo, l) : f(l, hi) - f(l, lo));
+      acc = use_max ? std::max(acc, df) : acc + df;
+    }
+    if (use_max) acc = std::max(acc, eps);
+    const int a = std::max(0, i - 1), b = std::min(n - 1, i + 1);
+    const double span = (along.node_m[b] - along.node_m[a]) / L;
+    d[i] = std::isfinite(acc) && span > 0.0 ? acc / span : 0.0;
+  }
+  return d;
+}
+
+// Moves nodes onto the control points c (sorted, c.front() = 0, c.back() = x.back()): for each
+// interior point in turn the nearer of the two nodes around it is put on it, but at least the
+// node after the last one placed and at most the one that leaves a node for every later point;
+// the nodes between two placed nodes are stretched linearly from their positions. Nothing moves
+// when there are more points than nodes.
+void snap_nodes(std::vector<double>& x, const std::vector<double>& c) {
+  const int n = static_cast<int>(x.size()), K = static_cast<int>(c.size());
+  if (K < 2 || K > n) return;
+  std::vector<int> idx(K);
+  idx[0] = 0;
+  idx[K - 1] = n - 1;
+  int last = 0;
+  for (int i = 1; i + 1 < K; ++i) {
+    const int k = static_cast<int>(std::lower_bound(x.begin(), x.end(), c[i]) - x.begin());
+    int pick = k;
+    if (k > 0 && (k >= n || c[i] - x[k - 1] <= x[k] - c[i])) pick = k - 1;
+    pick = std::min(std::max(pick, last + 1), n - 1 - (K - 1 - i));
+    idx[i] = last = pick;
+  }
+  const std::vector<double> old = x;
+  for (int i = 0; i + 1 < K; ++i) {
+    const int a = idx[i], b = idx[i + 1];
+    const double scale = (c[i + 1] - c[i]) / (old[b] - old[a]);
+    for (int k = a; k <= b; ++k) x[k] = c[i] + (old[k] - old[a]) * scale;
+  }
+}
+
+// CML's rule along one axis: raw node densities d (cml_node_density) at the old nodes,
+// limited (floor max(1e-3, max d) / difmax, or the cap min d * difmax in spacing mode), raised
+// inside refinement regions, sampled linearly at kCmlSamples uniform points, smoothed by the
+// kernel sum D_k = sum_j d_j exp(-decay |s_k - s_j|) (s in units of L), equidistributed, and
+// snapped to the control points.
+Grid1D cml_adapt_axis(const Grid1D& old, double extent_m, double L, std::vector<double> d,
+                      const AxisAdaptation& a, const std::vector<double>& controls_m) {
+  const int n = old.size();
+  if (!(a.difmax >= 1.0) || !std::isfinite(a.difmax))
+    throw InputError("", 0, "difmax", "must be >= 1, got " + std::to_string(a.difmax));
+  if (!(a.decay >= 0.0) || !std::isfinite(a.decay))
+    throw InputError("", 0, "decay", "must be >= 0, got " + std::to_string(a.decay));
+  const double dmax = std::max(1e-3, *std::max_element(d.begin(), d.end()));
+  const double dmin = *std::min_element(d.begin(), d.end());
+  for (double& v : d) v = a.cap ? std::min(v, dmin * a.difmax) : std::max(v, dmax / a.difmax);
+  for (const RefineRegion& r : a.regions) {
+    const double level = a.regions_relative_to_max ? r.amount * dmax : r.amount * a.difmax * dmin;
+    for (int i = 0; i < n; ++i)
+      if (old.node_m[i] > r.lower_m && old.node_m[i] < r.upper_m) d[i] = std::max(d[i], level);
+  }
+  const double ext = extent_m / L;
+  std::vector<double> s(kCmlSamples), ds(kCmlSamples);
+  int k = 0;
+  for (int q = 0; q < kCmlSamples; ++q) {
+    s[q] = ext * static_cast<double>(q) / (kCmlSamples - 1);
+    while (k + 2 < n && old.node_m[k + 1] / L < s[q]) ++k;
+    const double x0 = old.node_m[k] / L, x1 = old.node_m[k + 1] / L;
+    const double t = std::clamp((s[q] - x0) / (x1 - x0), 0.0, 1.0);
+    ds[q] = d[k] + t * (d[k + 1] - d[k]);
+  }
+  const std::vector<double> D = smoothed_density(s, s, ds, a.decay);
+  if (!(*std::max_element(D.begin(), D.end()) > 0.0)) return uniform_grid_1d(n, extent_m);
+  std::vector<double> x = equidistribute(s, D, n, ext);
+  for (double& v : x) v *= L;
+  x.back() = extent_m;
+  snap_nodes(x, controls_m);
+  return make_grid_1d(std::move(x));
+}
+
+// CML's control points of one axis: the ends, every rail vertex coordinate strictly inside,
+// and (x only) the taper end; sorted, a point within 1e-3 L of the last kept one dropped.
+std::vector<double> cml_control_points(const Slider& sl, int axis, double extent_m, double L) {
+  std::vector<double> v;
+  for (const Rail& r : sl.rails)
+    for (const Vec2& p : r.vertices_m) {
+      const double c = axis == 0 ? p.x : p.y;
+      if (c > 0.0 && c < extent_m) v.push_back(c);
+    }
+  if (axis == 0 && sl.taper_length_m > 0.0 && sl.taper_length_m < extent_m)
+    v.push_back(sl.taper_length_m);
+  std::sort(v.begin(), v.end());
+  std::vector<double> out{0.0};
+  for (double c : v)
+    if (c - out.back() > 1e-3 * L && extent_m - c > 1e-3 * L) out.push_back(c);
+  out.push_back(extent_m);
+  return out;
+}
+
 }  // namespace
 
 Grid1D adapt_axis(int n, double extent_m, const std::vector<double>& at_m,
@@ -119,28 +263,7 @@ Grid1D adapt_axis(int n, double extent_m, const std::vector<double>& at_m,
         if (s[i] >= r.lower_m && s[i] <= r.upper_m) d[i] = std::max(d[i], level);
     }
   }
-  // Cumulative integral (trapezoid) and its inverse at equal steps.
-  std::vector<double> cum(ms + 1, 0.0);
-  for (int i = 1; i <= ms; ++i) cum[i] = cum[i - 1] + 0.5 * (d[i - 1] + d[i]) * (s[i] - s[i - 1]);
-  const double total = cum[ms];
-  std::vector<double> x(n);
-  x[0] = 0.0;
-  x[n - 1] = extent_m;
-  int seg = 0;
-  for (int j = 1; j + 1 < n; ++j) {
-    const double target = total * static_cast<double>(j) / (n - 1);
-    while (seg + 1 < ms && cum[seg + 1] < target) ++seg;
-    // Inside [s_seg, s_seg+1] the density is linear: solve the quadratic for the position.
-    const double h = s[seg + 1] - s[seg], d0 = d[seg], d1 = d[seg + 1];
-    const double need = target - cum[seg];
-    const double slope = (d1 - d0) / h;
-    double t;
-    if (std::fabs(slope) * h < 1e-12 * (d0 + d1))
-      t = need / d0;
-    else
-      t = (-d0 + std::sqrt(std::max(0.0, d0 * d0 + 2.0 * slope * need))) / slope;
-    x[j] = s[seg] + std::clamp(t, 0.0, h);
-  }
+  std::vector<double> x = equidistribute(s, d, n, extent_m);
   if (a.symmetric) {
     std::vector<double> y = x;
     for (int j = 0; j < n; ++j) y[j] = 0.5 * (x[j] + extent_m - x[n - 1 - j]);
@@ -152,11 +275,47 @@ Grid1D adapt_axis(int n, double extent_m, const std::vector<double>& at_m,
   return make_grid_1d(std::move(x));
 }
 
+Grid adapt_grid_cml(const Grid& g, const GridSpec& spec, const HostView2D& pressure,
+                    const HostView2D& recess_cv, const Slider* slider) {
+  const double L = g.length_m;
+  Grid out = g;
+  AxisAdaptation ax;
+  ax.difmax = spec.difmax_x;
+  ax.decay = spec.decay_x;
+  ax.regions = spec.x_regions;
+  ax.cap = spec.adapt_mode_x == 0;
+  const std::vector<double> cx =
+      slider ? cml_control_points(*slider, 0, g.length_m, L) : std::vector<double>{};
+  try {
+    out.x = cml_adapt_axis(g.x, g.length_m, L,
+                           cml_node_density(g, ax.cap ? recess_cv : pressure, 0, spec.ipmax_x == 1,
+                                            1e-12, L),
+                           ax, cx);
+  } catch (const InputError& e) {
+    throw InputError(e.file(), e.line(), "numerics.grid." + e.field() + "_x", e.message());
+  }
+  AxisAdaptation ay;
+  ay.difmax = spec.difmax_y;
+  ay.decay = spec.decay_y;
+  ay.regions = spec.y_regions;
+  ay.regions_relative_to_max = true;
+  const std::vector<double> cy =
+      slider ? cml_control_points(*slider, 1, g.width_m, L) : std::vector<double>{};
+  try {
+    out.y = cml_adapt_axis(g.y, g.width_m, L,
+                           cml_node_density(g, pressure, 1, spec.ipmax_y == 1, 1e-3, L), ay, cy);
+  } catch (const InputError& e) {
+    throw InputError(e.file(), e.line(), "numerics.grid." + e.field() + "_y", e.message());
+  }
+  return out;
+}
+
 Grid adapt_grid(const Grid& g, const GridSpec& spec, const HostView2D& pressure,
-                const HostView2D& recess_cv) {
+                const HostView2D& recess_cv, const Slider* slider) {
   if (static_cast<int>(pressure.extent(0)) != g.nx() ||
       static_cast<int>(pressure.extent(1)) != g.ny())
     throw Error("adapt_grid: the pressure field does not match the grid");
+  if (spec.adapt_rule == AdaptRule::Cml) return adapt_grid_cml(g, spec, pressure, recess_cv, slider);
   Grid out = g;
   std::vector<double> at, raw;
 
@@ -292,17 +451,20 @@ EquilibriumResult solve_adapted(const Case& c, AttitudeSolver& solver, bool firs
   }
   cost.reynolds_solves += static_cast<int>(solver.reynolds_solve_count() - before);
   HostView2D P0 = host_copy(solver.pressure());
-  const Grid g1 = adapt_grid(g0, c.numerics.grid, P0, solver.clearance().h_recess_cv);
+  const Grid g1 = adapt_grid(g0, c.numerics.grid, P0, solver.clearance().h_recess_cv, &c.slider);
   note("grid adapted to the pressure at the start attitude");
   // Stage 1: the approximate equilibrium on the first adapted grid.
   AttitudeOptions loose = quiet;
-  loose.tolerance = std::max(kLooseTolerance, opt.tolerance);
+  // CML's first search stops at 4 emax; liftoff's rule only needs the approximate fly height.
+  loose.tolerance = c.numerics.grid.adapt_rule == AdaptRule::Cml
+                        ? 4.0 * opt.tolerance
+                        : std::max(kLooseTolerance, opt.tolerance);
   setup_on(solver, c, g0, P0, g1, op, loose);
   const EquilibriumResult r1 = solver.solve(start);
   add_cost(cost, r1);
   const Attitude start2 = r1.converged ? r1.attitude : start;
   HostView2D P1 = host_copy(solver.pressure());
-  const Grid g2 = adapt_grid(g1, c.numerics.grid, P1, solver.clearance().h_recess_cv);
+  const Grid g2 = adapt_grid(g1, c.numerics.grid, P1, solver.clearance().h_recess_cv, &c.slider);
   note(std::string("grid adapted again at the ") +
        (r1.converged ? "approximate equilibrium" : "last attitude (the loose solve did not converge)"));
   // Stage 2: the equilibrium on the final grid.

@@ -145,6 +145,8 @@ struct RefineRegion {
   double lower_m = 0.0, upper_m = 0.0, amount = 1.0;
 };
 
+enum class AdaptRule { Liftoff, Cml };
+
 struct GridSpec {
   int nx = 129, ny = 129;
   /// Graded tensor-product grid: sections along x and y; empty = uniform.
@@ -156,6 +158,9 @@ struct GridSpec {
   int ipmax_x = 0, ipmax_y = 0;
   int adapt_mode_x = 1;  ///< 0: spacing gradient, other: pressure gradient (as CML code does)
   std::vector<RefineRegion> x_regions, y_regions;
+  /// Adaptation rule (docs/grid-adaptation.md): liftoff's (square-root density, smoothed) or
+  /// CML Air's (gradient density, nodes snapped to rail vertices); CML run.dat input uses "cml".
+  AdaptRule adapt_rule = AdaptRule::Liftoff;
   int geometry_subsamples = 4;  ///< sub-cell samples per direction for area-averaged recess
 };
 

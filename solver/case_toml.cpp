@@ -588,6 +588,8 @@ void read_numerics(Section& s, Numerics& n) {
     g.difmax_y = gs.number_or("difmax_y", kSI, g.difmax_y);
     g.decay_y = gs.number_or("decay_y", kSI, g.decay_y);
     g.ipmax_y = gs.choice<int>("y_gradient", {{"sum", 0}, {"max", 1}}, 0);
+    g.adapt_rule = gs.choice<AdaptRule>(
+        "adapt_rule", {{"liftoff", AdaptRule::Liftoff}, {"cml", AdaptRule::Cml}}, AdaptRule::Liftoff);
     read_sections(gs, "x_section", g.x_sections);
     read_sections(gs, "y_section", g.y_sections);
     read_regions(gs, "x_region", g.x_regions);
@@ -984,6 +986,7 @@ std::string write_case_toml(const Case& c) {
   w.num("difmax_y", g.difmax_y, kSI);
   w.num("decay_y", g.decay_y, kSI);
   w.str("y_gradient", g.ipmax_y == 1 ? "max" : "sum");
+  w.str("adapt_rule", g.adapt_rule == AdaptRule::Cml ? "cml" : "liftoff");
   auto sections = [&](const char* key, const std::vector<GridSection>& v) {
     for (const GridSection& sec : v) {
       w.array_header(std::string("numerics.grid.") + key);

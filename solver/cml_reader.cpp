@@ -410,6 +410,8 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
   // deepest spacing, docs/validation.md): a run.dat is solved with CML's discretisation. A
   // converted TOML case keeps it as numerics.face_rule = "cml".
   c.numerics.face_rule = FaceRule::CmlExtremes;
+  // and CML's grid adaptation (gradient density, nodes snapped to the rail vertices).
+  c.numerics.grid.adapt_rule = AdaptRule::Cml;
   r.skip("the version line");
   for (int k = 0; k < 3; ++k) r.skip("a header line");
   {

@@ -141,6 +141,7 @@ class CaseDiff {
     e("grid.ipmax_x", a.ipmax_x, b.ipmax_x);
     e("grid.ipmax_y", a.ipmax_y, b.ipmax_y);
     e("grid.adapt_mode_x", a.adapt_mode_x, b.adapt_mode_x);
+    e("grid.adapt_rule", a.adapt_rule, b.adapt_rule);
     auto regs = [&](const std::string& p, const std::vector<RefineRegion>& x,
                     const std::vector<RefineRegion>& y) {
       if (x.size() != y.size()) return diffs.push_back(p + ": count differs");

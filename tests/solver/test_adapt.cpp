@@ -159,14 +159,107 @@ void interpolation_is_exact_for_bilinear_fields() {
     for (int j = 0; j < b.ny(); ++j) EXPECT_NEAR(fb(i, j), f(b.x.node_m[i], b.y.node_m[j]), 1e-13);
 }
 
+// ------------------------------------------------------------ CML Air's rule
+/// A uniform grid with a node field f(x, y) on it (pressure-like, host).
+struct FieldOnGrid {
+  Grid g;
+  HostView2D f;
+};
+template <class F>
+FieldOnGrid field_on_uniform(int nx, int ny, double L, double W, F fn) {
+  FieldOnGrid r;
+  r.g.length_m = L;
+  r.g.width_m = W;
+  r.g.x = uniform_grid_1d(nx, L);
+  r.g.y = uniform_grid_1d(ny, W);
+  r.f = HostView2D("f", nx, ny);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) r.f(i, j) = fn(r.g.x.node_m[i], r.g.y.node_m[j]);
+  return r;
+}
+
+GridSpec cml_spec(double difmax, double decay) {
+  GridSpec s;
+  s.adapt_rule = AdaptRule::Cml;
+  s.difmax_x = s.difmax_y = difmax;
+  s.decay_x = s.decay_y = decay;
+  return s;
+}
+
+/// decay = 0 makes every smoothed density the same sum: a uniform grid, whatever the field.
+void cml_rule_zero_decay_gives_uniform_grid() {
+  const FieldOnGrid fg = field_on_uniform(49, 33, 1.2e-3, 1.0e-3, [](double x, double y) {
+    return 1.0 + 5.0 * std::exp(-std::pow((x - 1.0e-3) / 2e-5, 2)) + 1e3 * y;
+  });
+  const Grid a = adapt_grid(fg.g, cml_spec(100.0, 0.0), fg.f, fg.f);
+  for (int i = 0; i < a.nx(); ++i) EXPECT_NEAR(a.x.node_m[i], fg.g.x.node_m[i], 1e-15);
+  for (int j = 0; j < a.ny(); ++j) EXPECT_NEAR(a.y.node_m[j], fg.g.y.node_m[j], 1e-15);
+}
+
+/// Without smoothing (a kernel far narrower than the 1001 samples) the cells follow the node
+/// density: the smallest at the pressure step, the largest where the floor max / difmax holds,
+/// their ratio difmax to the sampling error; more nodes than uniform near the step.
+void cml_rule_density_and_floor() {
+  const double L = 1.0e-3, W = 0.8e-3, x0 = 0.7e-3, difmax = 10.0;
+  const FieldOnGrid fg = field_on_uniform(129, 17, L, W, [&](double x, double) {
+    return 1.0 + 3.0 * std::tanh((x - x0) / 1.5e-5) + 0.2 * x / L;
+  });
+  const Grid a = adapt_grid(fg.g, cml_spec(difmax, 1e6), fg.f, fg.f);
+  const std::vector<double> w = widths(a.x);
+  const auto [lo, hi] = std::minmax_element(w.begin(), w.end());
+  EXPECT_LE(*hi / *lo, difmax * 1.05);
+  EXPECT_GE(*hi / *lo, difmax * 0.8);
+  const double centre = 0.5 * (a.x.node_m[lo - w.begin()] + a.x.node_m[lo - w.begin() + 1]);
+  EXPECT_NEAR(centre, x0, 3e-5);
+  int near = 0;
+  for (double x : a.x.node_m) near += std::fabs(x - x0) < 0.05 * L;
+  EXPECT_GE(near, 2 * 13) << "uniform would put 13 nodes within 5 % of L of the step";
+  EXPECT_EQ(a.x.node_m.front(), 0.0);
+  EXPECT_EQ(a.x.node_m.back(), L);
+}
+
+/// With the slider given, nodes land exactly on every rail vertex coordinate and on the taper
+/// end (CML's control points), and stay strictly increasing.
+void cml_rule_snaps_nodes_to_rail_vertices() {
+  const double L = 1.0e-3, W = 0.8e-3;
+  Slider sl;
+  sl.length_m = L;
+  sl.width_m = W;
+  sl.taper_length_m = 0.1e-3;
+  Rail r;
+  r.vertices_m = {{0.31e-3, 0.21e-3}, {0.713e-3, 0.21e-3}, {0.713e-3, 0.587e-3}, {0.31e-3, 0.587e-3}};
+  sl.rails.push_back(r);
+  r.vertices_m = {{0.9e-3, 0.05e-3}, {0.99e-3, 0.05e-3}, {0.99e-3, 0.3e-3}};
+  sl.rails.push_back(r);
+  const FieldOnGrid fg = field_on_uniform(65, 49, L, W, [&](double x, double y) {
+    return 1.0 + 4.0 * std::exp(-std::pow((x - 0.95e-3) / 3e-5, 2)) * (1.0 + y / W);
+  });
+  const Grid a = adapt_grid(fg.g, cml_spec(50.0, 40.0), fg.f, fg.f, &sl);
+  auto has = [](const Grid1D& g, double v) {
+    return std::any_of(g.node_m.begin(), g.node_m.end(), [&](double x) { return x == v; });
+  };
+  for (double x : {0.1e-3, 0.31e-3, 0.713e-3, 0.9e-3, 0.99e-3}) EXPECT_TRUE(has(a.x, x)) << x;
+  for (double y : {0.05e-3, 0.21e-3, 0.3e-3, 0.587e-3}) EXPECT_TRUE(has(a.y, y)) << y;
+  for (const Grid1D* g : {&a.x, &a.y})
+    for (int i = 0; i + 1 < g->size(); ++i) EXPECT_LT(g->node_m[i], g->node_m[i + 1]) << i;
+  // and the nodes still crowd toward the pressure peak
+  int near = 0;
+  for (double x : a.x.node_m) near += std::fabs(x - 0.95e-3) < 0.05e-3;
+  EXPECT_GE(near, 12) << "uniform: 6";
+}
+
+
 /// The pico sample as its run.dat asks (iadpt = 1) at 129^2: the adapted grid is graded (cell
 /// ratio well above 1 in both directions, finest at the trailing pad), and the multigrid on it
 /// keeps its convergence: every Newton step's linear solve converges at <= 0.2 per cycle and
 /// takes at most 2 cycles more than on the uniform grid at the same attitude.
-void pico_adapted_grid_keeps_multigrid_convergence() {
+void pico_adapted_grid_multigrid(AdaptRule rule, double max_factor, double extra_cycles) {
   LIFTOFF_REQUIRE_SHARED(run_dat, "reference/cml-samples/pico/run.dat");
   Case c = load_case(run_dat);
   ASSERT_EQ(c.numerics.grid.adapt, 1);
+  ASSERT_EQ(c.numerics.grid.adapt_rule, AdaptRule::Cml);  // a run.dat asks for CML's rule
+  c.numerics.grid.adapt_rule = rule;
+  const char* rname = rule == AdaptRule::Cml ? "cml rule" : "liftoff rule";
   c.numerics.grid.nx = c.numerics.grid.ny = 129;
   c.numerics.compute_stiffness = false;
   AttitudeSolver solver;
@@ -178,11 +271,12 @@ void pico_adapted_grid_keeps_multigrid_convergence() {
   const std::vector<double> wx = widths(adapted.x), wy = widths(adapted.y);
   const auto [xlo, xhi] = std::minmax_element(wx.begin(), wx.end());
   const auto [ylo, yhi] = std::minmax_element(wy.begin(), wy.end());
-  std::printf("adapted 129^2: x cells %.3g .. %.3g um, y cells %.3g .. %.3g um\n", *xlo * 1e6,
+  std::printf("%s, adapted 129^2: x cells %.3g .. %.3g um, y cells %.3g .. %.3g um\n", rname, *xlo * 1e6,
               *xhi * 1e6, *ylo * 1e6, *yhi * 1e6);
   EXPECT_GT(*xhi / *xlo, 3.0);
   EXPECT_GT(*yhi / *ylo, 2.0);
-  EXPECT_GT(adapted.x.node_m[xlo - wx.begin()], 0.75e-3) << "finest x cells at the trailing pad";
+  if (rule == AdaptRule::Liftoff)  // (CML's snapping makes its finest cells between close vertices)
+    EXPECT_GT(adapted.x.node_m[xlo - wx.begin()], 0.75e-3) << "finest x cells at the trailing pad";
 
   const Attitude att = rs[0].attitude;
   const OperatingPoint op = rs[0].op;
@@ -204,17 +298,17 @@ void pico_adapted_grid_keeps_multigrid_convergence() {
     for (double f : st.linear_factors) std::printf(" %.3f", f);
     std::printf("\n");
     for (size_t k = 0; k < st.linear_factors.size(); ++k)
-      EXPECT_LE(st.linear_factors[k], 0.2) << name << " Newton step " << k + 1;
+      EXPECT_LE(st.linear_factors[k], max_factor) << name << " Newton step " << k + 1;
     return st;
   };
   Grid uniform = adapted;
   uniform.x = uniform_grid_1d(129, c.slider.length_m);
   uniform.y = uniform_grid_1d(129, c.slider.width_m);
   const SolveStats su = newton(uniform, "uniform 129^2");
-  const SolveStats sa = newton(adapted, "adapted 129^2");
+  const SolveStats sa = newton(adapted, rule == AdaptRule::Cml ? "adapted 129^2, cml rule" : "adapted 129^2, liftoff rule");
   const double per_u = static_cast<double>(su.linear_cycles) / std::max(1, su.iterations);
   const double per_a = static_cast<double>(sa.linear_cycles) / std::max(1, sa.iterations);
-  EXPECT_LE(per_a, per_u + 2.0) << "cycles per linear solve, adapted vs uniform";
+  EXPECT_LE(per_a, per_u + extra_cycles) << rname << ": cycles per linear solve, adapted vs uniform";
 }
 
 }  // namespace
@@ -226,6 +320,18 @@ TEST(Adapt, SymmetricAxisIsMirrored) { symmetric_axis_is_mirrored(); }
 TEST(Adapt, RefinementRegionRaisesDensity) { refinement_region_raises_density(); }
 TEST(Adapt, BadControlsAreRefused) { bad_controls_are_refused(); }
 TEST(Adapt, InterpolationIsExactForBilinearFields) { interpolation_is_exact_for_bilinear_fields(); }
-TEST(Adapt, PicoAdaptedGridKeepsMultigridConvergence) { pico_adapted_grid_keeps_multigrid_convergence(); }
+TEST(Adapt, CmlRuleZeroDecayGivesUniformGrid) { cml_rule_zero_decay_gives_uniform_grid(); }
+TEST(Adapt, CmlRuleDensityAndFloor) { cml_rule_density_and_floor(); }
+TEST(Adapt, CmlRuleSnapsNodesToRailVertices) { cml_rule_snaps_nodes_to_rail_vertices(); }
+// liftoff's rule: the adapted grid converges as the uniform one does (factor <= 0.2, at most two
+// more cycles per linear solve).
+TEST(Adapt, PicoAdaptedGridKeepsMultigridConvergence) {
+  pico_adapted_grid_multigrid(AdaptRule::Liftoff, 0.2, 2.0);
+}
+// CML's rule snaps nodes to rail vertices, leaving cells 10x smaller than their neighbours: the
+// multigrid still converges without a direct fallback but slower (factors 0.14-0.27 and 10 cycles
+// per linear solve against 0.05-0.13 and 7 uniform, measured; docs/grid-adaptation.md). This
+// guards that from getting worse: factor <= 0.35, at most 5 more cycles per linear solve.
+TEST(Adapt, PicoCmlRuleGridConverges) { pico_adapted_grid_multigrid(AdaptRule::Cml, 0.35, 5.0); }
 
 }  // namespace liftoff

@@ -264,6 +264,7 @@ void round_trip_random_cases() {
     g.ipmax_x = 1;
     g.ipmax_y = 1;
     g.adapt_mode_x = 0;
+    g.adapt_rule = trial % 2 ? AdaptRule::Cml : AdaptRule::Liftoff;
     g.x_regions = {{r(0, 0.5) * s.length_m, r(0.5, 1.0) * s.length_m, r(1, 8)}};
     g.y_regions = {{r(0, 0.5) * s.width_m, r(0.5, 1.0) * s.width_m, r(1, 8)}};
     g.geometry_subsamples = 1 + trial % 8;

@@ -2,10 +2,10 @@
 // run.dat as given (standard air, Fukui-Kaneko slip, 0.8 gf at x_f0 = +63 um, 0.32 uN m pitch
 // torque, 193 x 193 grid adapted to the pressure: iadpt = 1, solver/adapt.hpp) against CML Air's
 // adaptive answer, and the same on a uniform 193 x 193 grid against CML Air's uniform run.
-// Criteria of issue #5: nominal fly height within 2 %, pitch 3 %, minimum spacing 5 %, stiffness
-// diagonal 10 % (CML's convention, solver/attitude.hpp stiffness_cml_convention); roll is
-// reported, not tested. Pitch and K11/K22 do not meet them (docs/validation.md): they sit in a
-// DISABLED_ test at the issue's tolerances, run with --gtest_also_run_disabled_tests.
+// A run.dat is solved with CML's discretisation choices (the face rule and the grid-adaptation
+// rule, docs/validation.md). Criteria of issue #5: nominal fly height within 2 %, pitch 3 %,
+// minimum spacing 5 %, stiffness diagonal 10 % (CML's convention, solver/attitude.hpp
+// stiffness_cml_convention); roll is reported, not tested.
 // Slow (a few dozen 193^2 Reynolds solves): label "slow", still in the normal ctest run.
 #include <gtest/gtest.h>
 
@@ -64,7 +64,10 @@ void pico_agrees_with_cml_air() {
   EXPECT_EQ(r.grid_adaptations, 2);
   // CML Air, adaptive 193 x 193 grid (cml-air-pico.md); issue #5's tolerances
   EXPECT_NEAR(r.attitude.fly_height_m * 1e9, 6.872, 0.02 * 6.872);
+  EXPECT_NEAR(r.attitude.pitch_rad * 1e6, 117.28, 0.03 * 117.28);
   EXPECT_NEAR(r.min_spacing_m * 1e9, 2.333, 0.05 * 2.333);
+  EXPECT_NEAR(r.stiffness_cml[0][0], 0.4037, 0.10 * 0.4037);
+  EXPECT_NEAR(r.stiffness_cml[1][1], 0.4333, 0.10 * 0.4333);
   EXPECT_NEAR(r.stiffness_cml[2][2], 0.0205, 0.10 * 0.0205);
   // the minimum lies at the trailing edge of the ID-side rail, as CML's (0.840, 0.323) mm
   EXPECT_NEAR(r.min_spacing_x_m, 0.840e-3, 0.01e-3);
@@ -73,6 +76,14 @@ void pico_agrees_with_cml_air() {
   ASSERT_EQ(r.poi_spacing_m.size(), 4u);
   EXPECT_LT(r.poi_spacing_m[0], r.poi_spacing_m[1]);
   EXPECT_LT(r.poi_spacing_m[1], r.poi_spacing_m[2]);
+  // CML's spacings there (2.839, 3.347, 3.872, 33.99 nm) and its positive and negative air
+  // forces (3.1368 g, -2.3368 g), to the fly height's 2 %
+  const double poi_nm[4] = {2.839, 3.347, 3.872, 33.99};
+  for (int k = 0; k < 4; ++k)
+    EXPECT_NEAR(r.poi_spacing_m[k] * 1e9, poi_nm[k], 0.02 * poi_nm[k]) << "poi " << k + 1;
+  const double gram = 9.80665e-3;
+  EXPECT_NEAR(r.loads.air.positive_force_N / gram, 3.1368, 0.02 * 3.1368);
+  EXPECT_NEAR(r.loads.air.negative_force_N / gram, -2.3368, 0.02 * 2.3368);
 }
 
 /// Uniform 193^2 against CML Air's uniform 193^2 run (6.905 nm, 122.31 urad, minimum 2.434 nm),
@@ -87,17 +98,6 @@ void pico_uniform_agrees_with_cml_uniform() {
   EXPECT_NEAR(r.attitude.fly_height_m * 1e9, 6.905, 0.02 * 6.905);
   EXPECT_NEAR(r.attitude.pitch_rad * 1e6, 122.31, 0.03 * 122.31);
   EXPECT_NEAR(r.min_spacing_m * 1e9, 2.434, 0.05 * 2.434);
-}
-
-/// Known failures (docs/validation.md): on the adapted grid pitch +7 %, K11/K22 -13 %.
-void pico_pitch_stiffness() {
-  LIFTOFF_REQUIRE_SHARED(run_dat, "reference/cml-samples/pico/run.dat");
-  const PicoRun& run = pico_193(true);
-  ASSERT_TRUE(run.ok && run.r.converged);
-  const EquilibriumResult& r = run.r;
-  EXPECT_NEAR(r.attitude.pitch_rad * 1e6, 117.28, 0.03 * 117.28);
-  EXPECT_NEAR(r.stiffness_cml[0][0], 0.4037, 0.10 * 0.4037);
-  EXPECT_NEAR(r.stiffness_cml[1][1], 0.4333, 0.10 * 0.4333);
 }
 
 /// The pico sample at 2000 rpm, where CML Air's quasi-Newton search oscillates and does not
@@ -129,8 +129,7 @@ void pico_converges_at_2000_rpm() {
 }  // namespace
 
 TEST(PicoCml, ConvergesAt2000Rpm) { pico_converges_at_2000_rpm(); }
-TEST(PicoCml, AdaptedFlyHeightMinSpacingRollStiffness) { pico_agrees_with_cml_air(); }
+TEST(PicoCml, AdaptedAgreesWithCmlAir) { pico_agrees_with_cml_air(); }
 TEST(PicoCml, UniformFlyHeightPitchMinSpacing) { pico_uniform_agrees_with_cml_uniform(); }
-TEST(PicoCml, DISABLED_PitchStiffness) { pico_pitch_stiffness(); }
 
 }  // namespace liftoff
