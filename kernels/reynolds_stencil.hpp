@@ -131,10 +131,12 @@ struct ReynoldsFaceFluxes {
     if (i >= 1 && i < nx && j < ny) {
       const double h = h_xf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-      bool spread = false;  // a face inside one rail (lo = hi = 0) takes the mean rule: one Q̂
+      // A face whose spacing spreads by less than 1e-4 of its mean takes the mean rule (one
+      // Q̂; the two-point rule differs from it by ~3 (spread / h)^2 < 3e-8 relative).
+      bool spread = false;
       if (extremes) {
         const double lo = lo_x(i, j), hi = hi_x(i, j);
-        spread = hi > lo;
+        spread = hi - lo > 1e-4 * h;
         Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
         Hhi = (h + hi) * inv_hm;
         if (spread) w_hi = -lo / (hi - lo);
@@ -150,10 +152,12 @@ struct ReynoldsFaceFluxes {
     if (j >= 1 && j < ny && i < nx) {
       const double h = h_yf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-      bool spread = false;  // a face inside one rail (lo = hi = 0) takes the mean rule: one Q̂
+      // A face whose spacing spreads by less than 1e-4 of its mean takes the mean rule (one
+      // Q̂; the two-point rule differs from it by ~3 (spread / h)^2 < 3e-8 relative).
+      bool spread = false;
       if (extremes) {
         const double lo = lo_y(i, j), hi = hi_y(i, j);
-        spread = hi > lo;
+        spread = hi - lo > 1e-4 * h;
         Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
         Hhi = (h + hi) * inv_hm;
         if (spread) w_hi = -lo / (hi - lo);
