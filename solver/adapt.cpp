@@ -455,10 +455,9 @@ EquilibriumResult solve_adapted(const Case& c, AttitudeSolver& solver, bool firs
   note("grid adapted to the pressure at the start attitude");
   // Stage 1: the approximate equilibrium on the first adapted grid.
   AttitudeOptions loose = quiet;
-  // CML's first search stops at 4 emax; liftoff's rule only needs the approximate fly height.
-  loose.tolerance = c.numerics.grid.adapt_rule == AdaptRule::Cml
-                        ? 4.0 * opt.tolerance
-                        : std::max(kLooseTolerance, opt.tolerance);
+  // (CML's first search stops at 4 emax: on the pico sample that gives the same answer to four
+  // digits at 129^2, 193^2 and 257^2 with one full and three linearised solves more.)
+  loose.tolerance = std::max(kLooseTolerance, opt.tolerance);
   setup_on(solver, c, g0, P0, g1, op, loose);
   const EquilibriumResult r1 = solver.solve(start);
   add_cost(cost, r1);
