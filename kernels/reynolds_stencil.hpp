@@ -126,21 +126,25 @@ struct ReynoldsFaceFluxes {
   int nx = 0, ny = 0, scheme = kPowerLaw;
   bool newton = true, derivatives = true, extremes = false;
 
+  /// CML's two-point rule at a face of mean spacing h (m) with extremes h + lo, h + hi: the
+  /// nondimensional spacings and the weight of the deepest. False (take the mean rule, one Q̂)
+  /// when the spacing spreads by less than 1e-4 of h: the two rules then differ by about
+  /// 3 (spread / h)^2 < 3e-8 relative.
+  KOKKOS_INLINE_FUNCTION bool two_point(double h, double lo, double hi, double& Hlo, double& Hhi,
+                                        double& w_hi) const {
+    if (!(hi - lo > 1e-4 * h)) return false;
+    Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
+    Hhi = (h + hi) * inv_hm;
+    w_hi = -lo / (hi - lo);
+    return true;
+  }
+
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
     double J, dL, dR;
     if (i >= 1 && i < nx && j < ny) {
       const double h = h_xf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-      // A face whose spacing spreads by less than 1e-4 of its mean takes the mean rule (one
-      // Q̂; the two-point rule differs from it by ~3 (spread / h)^2 < 3e-8 relative).
-      bool spread = false;
-      if (extremes) {
-        const double lo = lo_x(i, j), hi = hi_x(i, j);
-        spread = hi - lo > 1e-4 * h;
-        Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
-        Hhi = (h + hi) * inv_hm;
-        if (spread) w_hi = -lo / (hi - lo);
-      }
+      const bool spread = extremes && two_point(h, lo_x(i, j), hi_x(i, j), Hlo, Hhi, w_hi);
       reynolds_face_flux(ff, scheme, newton, P(i - 1, j), P(i, j), h * inv_hm,
                          lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
       Jx(i, j) = J;
@@ -152,16 +156,7 @@ struct ReynoldsFaceFluxes {
     if (j >= 1 && j < ny && i < nx) {
       const double h = h_yf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-      // A face whose spacing spreads by less than 1e-4 of its mean takes the mean rule (one
-      // Q̂; the two-point rule differs from it by ~3 (spread / h)^2 < 3e-8 relative).
-      bool spread = false;
-      if (extremes) {
-        const double lo = lo_y(i, j), hi = hi_y(i, j);
-        spread = hi - lo > 1e-4 * h;
-        Hlo = kmath::fmax(h + lo, 1e-3 * h) * inv_hm;
-        Hhi = (h + hi) * inv_hm;
-        if (spread) w_hi = -lo / (hi - lo);
-      }
+      const bool spread = extremes && two_point(h, lo_y(i, j), hi_y(i, j), Hlo, Hhi, w_hi);
       reynolds_face_flux(ff, scheme, newton, P(i, j - 1), P(i, j), h * inv_hm,
                          lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
       Jy(i, j) = J;

@@ -178,23 +178,24 @@ SliderShape::SliderShape(const Slider& s) : slider_(s) {
           break;
         }
       }
-      if (nxt >= 0 && edge_index[nxt] < 0) {
-        const Vec2& a = r.vertices_m[nxt];
-        const Vec2& b = r.vertices_m[(nxt + 1) % nv];
+      // A sharp (unwalled) neighbour edge k clips the band on its line: unit direction (ux, uy)
+      // and the side (sign) on which this edge's far end (fx, fy) lies, seen from (ox, oy).
+      auto clip_line = [&](int k, double fx, double fy, double ox, double oy, double& ux,
+                           double& uy, double& sign) {
+        const Vec2& a = r.vertices_m[k];
+        const Vec2& b = r.vertices_m[(k + 1) % nv];
         const double l = std::hypot(b.x - a.x, b.y - a.y);
+        ux = (b.x - a.x) / l;
+        uy = (b.y - a.y) / l;
+        sign = ux * (fy - oy) - uy * (fx - ox) >= 0.0 ? 1.0 : -1.0;
+      };
+      if (nxt >= 0 && edge_index[nxt] < 0) {
         e.clip_end = true;
-        e.clip_next_ux = (b.x - a.x) / l, e.clip_next_uy = (b.y - a.y) / l;
-        const double s = e.clip_next_ux * (e.ay - e.by) - e.clip_next_uy * (e.ax - e.bx);
-        e.clip_end_sign = s >= 0.0 ? 1.0 : -1.0;
+        clip_line(nxt, e.ax, e.ay, e.bx, e.by, e.clip_next_ux, e.clip_next_uy, e.clip_end_sign);
       }
       if (prv >= 0 && edge_index[prv] < 0) {
-        const Vec2& a = r.vertices_m[prv];
-        const Vec2& b = r.vertices_m[(prv + 1) % nv];
-        const double l = std::hypot(b.x - a.x, b.y - a.y);
         e.clip_start = true;
-        e.clip_prev_ux = (b.x - a.x) / l, e.clip_prev_uy = (b.y - a.y) / l;
-        const double s = e.clip_prev_ux * (e.by - e.ay) - e.clip_prev_uy * (e.bx - e.ax);
-        e.clip_start_sign = s >= 0.0 ? 1.0 : -1.0;
+        clip_line(prv, e.bx, e.by, e.ax, e.ay, e.clip_prev_ux, e.clip_prev_uy, e.clip_start_sign);
       }
       if (nxt >= 0 && edge_index[nxt] >= 0) {
         const WallEdge& n = wall_edges_[edge_index[nxt]];

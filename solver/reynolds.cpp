@@ -476,30 +476,29 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
 
 // ------------------------------------------------------------------ air forces
 
+namespace {
+// Device copies of one axis: the control-volume centres (or the nodes) and widths (set-up only).
+void upload_axis(const Grid1D& g, bool nodes, const std::string& name, View1D& pos, View1D& width) {
+  const int n = g.size();
+  pos = View1D(name, n);
+  width = View1D(name + "_width", n);
+  auto hp = Kokkos::create_mirror_view(pos);
+  auto hw = Kokkos::create_mirror_view(width);
+  for (int i = 0; i < n; ++i) {
+    hp(i) = nodes ? g.node_m[i] : g.cv_centre(i);
+    hw(i) = g.cv_width(i);
+  }
+  Kokkos::deep_copy(pos, hp);
+  Kokkos::deep_copy(width, hw);
+}
+}  // namespace
+
 void AirForceReducer::setup(const Grid& grid, double ambient_pressure_Pa) {
   nx_ = grid.nx();
   ny_ = grid.ny();
   pa_ = ambient_pressure_Pa;
-  x_ = View1D("liftoff::AirForces::x", nx_);
-  wx_ = View1D("liftoff::AirForces::wx", nx_);
-  y_ = View1D("liftoff::AirForces::y", ny_);
-  wy_ = View1D("liftoff::AirForces::wy", ny_);
-  auto hx = Kokkos::create_mirror_view(x_);
-  auto hwx = Kokkos::create_mirror_view(wx_);
-  auto hy = Kokkos::create_mirror_view(y_);
-  auto hwy = Kokkos::create_mirror_view(wy_);
-  for (int i = 0; i < nx_; ++i) {
-    hx(i) = grid.x.cv_centre(i);
-    hwx(i) = grid.x.cv_width(i);
-  }
-  for (int j = 0; j < ny_; ++j) {
-    hy(j) = grid.y.cv_centre(j);
-    hwy(j) = grid.y.cv_width(j);
-  }
-  Kokkos::deep_copy(x_, hx);
-  Kokkos::deep_copy(wx_, hwx);
-  Kokkos::deep_copy(y_, hy);
-  Kokkos::deep_copy(wy_, hwy);
+  upload_axis(grid.x, false, "liftoff::AirForces::x", x_, wx_);
+  upload_axis(grid.y, false, "liftoff::AirForces::y", y_, wy_);
   rows_ = View2D("liftoff::AirForces::rows", ny_, kAfColumns);
   h_rows_ = HostView2D("liftoff::AirForces::rows_host", ny_, kAfColumns);
 }
@@ -536,26 +535,8 @@ void AirShearReducer::setup(const Grid& grid, const Air& air, double length_m, d
   slip_ = 2.0 * (2.0 - alpha) / alpha * air.mean_free_path_m;
   L_ = length_m;
   W_ = width_m;
-  xn_ = View1D("liftoff::AirShear::x", nx_);
-  wx_ = View1D("liftoff::AirShear::wx", nx_);
-  yn_ = View1D("liftoff::AirShear::y", ny_);
-  wy_ = View1D("liftoff::AirShear::wy", ny_);
-  auto hx = Kokkos::create_mirror_view(xn_);
-  auto hwx = Kokkos::create_mirror_view(wx_);
-  auto hy = Kokkos::create_mirror_view(yn_);
-  auto hwy = Kokkos::create_mirror_view(wy_);
-  for (int i = 0; i < nx_; ++i) {
-    hx(i) = grid.x.node_m[i];
-    hwx(i) = grid.x.cv_width(i);
-  }
-  for (int j = 0; j < ny_; ++j) {
-    hy(j) = grid.y.node_m[j];
-    hwy(j) = grid.y.cv_width(j);
-  }
-  Kokkos::deep_copy(xn_, hx);
-  Kokkos::deep_copy(wx_, hwx);
-  Kokkos::deep_copy(yn_, hy);
-  Kokkos::deep_copy(wy_, hwy);
+  upload_axis(grid.x, true, "liftoff::AirShear::x", xn_, wx_);
+  upload_axis(grid.y, true, "liftoff::AirShear::y", yn_, wy_);
   rows_ = View2D("liftoff::AirShear::rows", ny_, kAsColumns);
   h_rows_ = HostView2D("liftoff::AirShear::rows_host", ny_, kAsColumns);
 }
