@@ -74,6 +74,40 @@ void raw_gradient(const Grid& g, const HostView2D& f, int axis, bool use_max,
   }
 }
 
+// The controls both rules need: difmax >= 1 and decay >= 0, finite (InputError naming them).
+void check_controls(const AxisAdaptation& a) {
+  if (!(a.difmax >= 1.0) || !std::isfinite(a.difmax))
+    throw InputError("", 0, "difmax", "must be >= 1, got " + std::to_string(a.difmax));
+  if (!(a.decay >= 0.0) || !std::isfinite(a.decay))
+    throw InputError("", 0, "decay", "must be >= 0, got " + std::to_string(a.decay));
+}
+
+// The controls of axis 0 (x) or 1 (y) from the grid spec: x may adapt to the spacing (a cap
+// instead of a floor); y regions are relative to the maximum, and y may be symmetric (liftoff's
+// rule only).
+AxisAdaptation axis_controls(const GridSpec& spec, int axis) {
+  AxisAdaptation a;
+  a.difmax = axis == 0 ? spec.difmax_x : spec.difmax_y;
+  a.decay = axis == 0 ? spec.decay_x : spec.decay_y;
+  a.use_max = (axis == 0 ? spec.ipmax_x : spec.ipmax_y) == 1;
+  a.regions = axis == 0 ? spec.x_regions : spec.y_regions;
+  a.cap = axis == 0 && spec.adapt_mode_x == 0;
+  a.regions_relative_to_max = axis == 1;
+  a.symmetric = axis == 1 && spec.symmetric_y;
+  return a;
+}
+
+// build() for one axis, with an InputError's field renamed to numerics.grid.<field>_x (or _y).
+template <class Build>
+Grid1D named_axis(int axis, Build&& build) {
+  try {
+    return build();
+  } catch (const InputError& e) {
+    throw InputError(e.file(), e.line(),
+                     "numerics.grid." + e.field() + (axis == 0 ? "_x" : "_y"), e.message());
+  }
+}
+
 // n nodes on [0, extent] that split the integral of the density d (sampled at the sorted
 // positions s, s.front() = 0, s.back() = extent, linear between samples) into equal parts: the
 // cumulative trapezoid integral is inverted exactly on each piece (a quadratic).
@@ -168,10 +202,7 @@ void snap_nodes(std::vector<double>& x, const std::vector<double>& c) {
 Grid1D cml_adapt_axis(const Grid1D& old, double extent_m, double L, std::vector<double> d,
                       const AxisAdaptation& a, const std::vector<double>& controls_m) {
   const int n = old.size();
-  if (!(a.difmax >= 1.0) || !std::isfinite(a.difmax))
-    throw InputError("", 0, "difmax", "must be >= 1, got " + std::to_string(a.difmax));
-  if (!(a.decay >= 0.0) || !std::isfinite(a.decay))
-    throw InputError("", 0, "decay", "must be >= 0, got " + std::to_string(a.decay));
+  check_controls(a);
   const double dmax = std::max(1e-3, *std::max_element(d.begin(), d.end()));
   const double dmin = *std::min_element(d.begin(), d.end());
   for (double& v : d) v = a.cap ? std::min(v, dmin * a.difmax) : std::max(v, dmax / a.difmax);
@@ -223,10 +254,7 @@ std::vector<double> cml_control_points(const Slider& sl, int axis, double extent
 Grid1D adapt_axis(int n, double extent_m, const std::vector<double>& at_m,
                   const std::vector<double>& raw, const AxisAdaptation& a) {
   if (n < 3) throw InputError("", 0, "grid.n", "needs at least 3 nodes, got " + std::to_string(n));
-  if (!(a.difmax >= 1.0) || !std::isfinite(a.difmax))
-    throw InputError("", 0, "difmax", "must be >= 1, got " + std::to_string(a.difmax));
-  if (!(a.decay >= 0.0) || !std::isfinite(a.decay))
-    throw InputError("", 0, "decay", "must be >= 0, got " + std::to_string(a.decay));
+  check_controls(a);
   if (at_m.size() != raw.size())
     throw Error("adapt_axis: " + std::to_string(at_m.size()) + " positions for " +
                 std::to_string(raw.size()) + " values");
@@ -275,40 +303,31 @@ Grid1D adapt_axis(int n, double extent_m, const std::vector<double>& at_m,
   return make_grid_1d(std::move(x));
 }
 
+namespace {
+
+// CML's rule for both axes (docs/grid-adaptation.md): snapped to the slider's control points
+// when the slider is given.
 Grid adapt_grid_cml(const Grid& g, const GridSpec& spec, const HostView2D& pressure,
                     const HostView2D& recess_cv, const Slider* slider) {
   const double L = g.length_m;
   Grid out = g;
-  AxisAdaptation ax;
-  ax.difmax = spec.difmax_x;
-  ax.decay = spec.decay_x;
-  ax.regions = spec.x_regions;
-  ax.cap = spec.adapt_mode_x == 0;
-  const std::vector<double> cx =
-      slider ? cml_control_points(*slider, 0, g.length_m, L) : std::vector<double>{};
-  try {
-    out.x = cml_adapt_axis(g.x, g.length_m, L,
-                           cml_node_density(g, ax.cap ? recess_cv : pressure, 0, spec.ipmax_x == 1,
-                                            1e-12, L),
-                           ax, cx);
-  } catch (const InputError& e) {
-    throw InputError(e.file(), e.line(), "numerics.grid." + e.field() + "_x", e.message());
-  }
-  AxisAdaptation ay;
-  ay.difmax = spec.difmax_y;
-  ay.decay = spec.decay_y;
-  ay.regions = spec.y_regions;
-  ay.regions_relative_to_max = true;
-  const std::vector<double> cy =
-      slider ? cml_control_points(*slider, 1, g.width_m, L) : std::vector<double>{};
-  try {
-    out.y = cml_adapt_axis(g.y, g.width_m, L,
-                           cml_node_density(g, pressure, 1, spec.ipmax_y == 1, 1e-3, L), ay, cy);
-  } catch (const InputError& e) {
-    throw InputError(e.file(), e.line(), "numerics.grid." + e.field() + "_y", e.message());
+  for (int axis = 0; axis < 2; ++axis) {
+    const AxisAdaptation a = axis_controls(spec, axis);
+    const Grid1D& old = axis == 0 ? g.x : g.y;
+    const double extent = axis == 0 ? g.length_m : g.width_m;
+    const std::vector<double> controls =
+        slider ? cml_control_points(*slider, axis, extent, L) : std::vector<double>{};
+    const HostView2D& field = a.cap ? recess_cv : pressure;
+    (axis == 0 ? out.x : out.y) = named_axis(axis, [&] {
+      return cml_adapt_axis(old, extent, L,
+                            cml_node_density(g, field, axis, a.use_max, axis == 0 ? 1e-12 : 1e-3, L),
+                            a, controls);
+    });
   }
   return out;
 }
+
+}  // namespace
 
 Grid adapt_grid(const Grid& g, const GridSpec& spec, const HostView2D& pressure,
                 const HostView2D& recess_cv, const Slider* slider) {
@@ -318,33 +337,13 @@ Grid adapt_grid(const Grid& g, const GridSpec& spec, const HostView2D& pressure,
   if (spec.adapt_rule == AdaptRule::Cml) return adapt_grid_cml(g, spec, pressure, recess_cv, slider);
   Grid out = g;
   std::vector<double> at, raw;
-
-  AxisAdaptation ax;
-  ax.difmax = spec.difmax_x;
-  ax.decay = spec.decay_x;
-  ax.use_max = spec.ipmax_x == 1;
-  ax.regions = spec.x_regions;
-  const bool spacing_mode = spec.adapt_mode_x == 0;
-  ax.cap = spacing_mode;
-  raw_gradient(g, spacing_mode ? recess_cv : pressure, 0, ax.use_max, at, raw);
-  try {
-    out.x = adapt_axis(g.nx(), g.length_m, at, raw, ax);
-  } catch (const InputError& e) {
-    throw InputError(e.file(), e.line(), "numerics.grid." + e.field() + "_x", e.message());
-  }
-
-  AxisAdaptation ay;
-  ay.difmax = spec.difmax_y;
-  ay.decay = spec.decay_y;
-  ay.use_max = spec.ipmax_y == 1;
-  ay.regions = spec.y_regions;
-  ay.regions_relative_to_max = true;
-  ay.symmetric = spec.symmetric_y;
-  raw_gradient(g, pressure, 1, ay.use_max, at, raw);
-  try {
-    out.y = adapt_axis(g.ny(), g.width_m, at, raw, ay);
-  } catch (const InputError& e) {
-    throw InputError(e.file(), e.line(), "numerics.grid." + e.field() + "_y", e.message());
+  for (int axis = 0; axis < 2; ++axis) {
+    const AxisAdaptation a = axis_controls(spec, axis);
+    raw_gradient(g, a.cap ? recess_cv : pressure, axis, a.use_max, at, raw);
+    (axis == 0 ? out.x : out.y) = named_axis(axis, [&] {
+      return axis == 0 ? adapt_axis(g.nx(), g.length_m, at, raw, a)
+                       : adapt_axis(g.ny(), g.width_m, at, raw, a);
+    });
   }
   return out;
 }

@@ -47,18 +47,14 @@ Grid1D adapt_axis(int n, double extent_m, const std::vector<double>& at_m,
 
 /// The adapted grid (same node counts) from the pressure P (host, nx x ny, p / p_a) on grid g
 /// and, for x in spacing mode, the control-volume recess (host, nx x ny, m), by spec's
-/// adapt_rule. CML's rule snaps nodes to the slider's rail vertices (and taper end) when the
-/// slider is given.
+/// adapt_rule. CML Air's rule (docs/grid-adaptation.md): per axis the node density
+/// sum_lines |f_i - f_{i-1}| / (x_{i+1} - x_{i-1}) (or the maximum; pressure, or recess for x in
+/// spacing mode), limited by difmax, raised in refinement regions, smoothed by
+/// sum_j d_j exp(-decay |s_k - s_j|) over 1001 uniform samples (s in slider lengths, for y as
+/// well), equidistributed, and snapped to the slider's rail vertices (and taper end) when the
+/// slider is given; y symmetry is not imposed.
 Grid adapt_grid(const Grid& g, const GridSpec& spec, const HostView2D& pressure,
                 const HostView2D& recess_cv, const Slider* slider = nullptr);
-
-/// CML Air's rule (GridSpec::adapt_rule = Cml, docs/grid-adaptation.md): per axis the node
-/// density sum_lines |f_i - f_{i-1}| / (x_{i+1} - x_{i-1}) (or the maximum; pressure, or recess
-/// for x in spacing mode), limited by difmax, raised in refinement regions, smoothed by
-/// sum_j d_j exp(-decay |s_k - s_j|) over 1001 uniform samples (s in slider lengths, for y as
-/// well), equidistributed, and snapped to the rail vertices. y symmetry is not imposed.
-Grid adapt_grid_cml(const Grid& g, const GridSpec& spec, const HostView2D& pressure,
-                    const HostView2D& recess_cv, const Slider* slider);
 
 /// Bilinear interpolation of a node field from grid a (host fa, a.nx x a.ny) onto the nodes of
 /// grid b (fb, b.nx x b.ny); both grids span the same rectangle.
