@@ -184,23 +184,15 @@ struct AttitudeSolver::Impl {
       out.pitch_torque_Nm = s.pitch_torque_Nm;
       out.roll_torque_Nm = s.roll_torque_Nm;
     }
-    const double F = out.air.force_N + out.contact.force_N;
-    const double Mp = out.air.pitch_moment_Nm + out.shear_pitch_moment_Nm +
-                      out.contact.pitch_moment_Nm + out.contact.friction_pitch_moment_Nm;
-    const double Mr = out.air.roll_moment_Nm + out.shear_roll_moment_Nm +
-                      out.contact.roll_moment_Nm + out.contact.friction_roll_moment_Nm;
-    out.residual[0] = (F - preload) / preload;
-    out.residual[1] = (Mp + out.pitch_torque_Nm) / (preload * L);
-    out.residual[2] = (Mr + out.roll_torque_Nm) / (preload * L);
+    const std::array<double, 3> t = totals(out);  // F, M_p, M_r
+    out.residual[0] = (t[0] - preload) / preload;
+    out.residual[1] = (t[1] + out.pitch_torque_Nm) / (preload * L);
+    out.residual[2] = (t[2] + out.roll_torque_Nm) / (preload * L);
     return out;
   }
 
   static std::array<double, 3> totals(const AttitudeLoads& l) {
-    return {l.air.force_N + l.contact.force_N,
-            l.air.pitch_moment_Nm + l.shear_pitch_moment_Nm + l.contact.pitch_moment_Nm +
-                l.contact.friction_pitch_moment_Nm,
-            l.air.roll_moment_Nm + l.shear_roll_moment_Nm + l.contact.roll_moment_Nm +
-                l.contact.friction_roll_moment_Nm};
+    return {l.force_N(), l.pitch_moment_Nm(), l.roll_moment_Nm()};
   }
 
   double least_solver_spacing(const Attitude& a) const {
@@ -577,7 +569,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
         std::snprintf(b, sizeof b,
                       "the slider cannot fly: at the spacing floor (%.2f nm) the air + contact "
                       "force is %.4g N, below the preload %.4g N",
-                      floor_nm, loads.air.force_N + loads.contact.force_N, m.preload);
+                      floor_nm, loads.force_N(), m.preload);
         res.message = b;
         failed = true;
         break;
@@ -669,7 +661,7 @@ EquilibriumResult AttitudeSolver::solve(const Attitude& initial) {
       std::snprintf(b, sizeof b,
                     "the slider cannot fly: with the least spacing at %.2f nm (floor %.2f nm) the air + "
                     "contact force is %.4g N, below the preload %.4g N (%s)",
-                    least / kNm, floor_nm, loads.air.force_N + loads.contact.force_N, m.preload,
+                    least / kNm, floor_nm, loads.force_N(), m.preload,
                     res.message.c_str());
       res.message = b;
     }

@@ -65,6 +65,17 @@ struct AttitudeLoads {
   double shear_pitch_moment_Nm = 0.0, shear_roll_moment_Nm = 0.0;
   std::array<double, 3> residual{0, 0, 0};             ///< r_F, r_p, r_r (see above)
   double error() const;  ///< |r_F| + |r_p| + |r_r|, CML's measure
+  /// Air + contact force, and the pitch and roll moments of air, shear, contact and friction
+  /// about the load point (the suspension torques left out).
+  double force_N() const { return air.force_N + contact.force_N; }
+  double pitch_moment_Nm() const {
+    return air.pitch_moment_Nm + shear_pitch_moment_Nm + contact.pitch_moment_Nm +
+           contact.friction_pitch_moment_Nm;
+  }
+  double roll_moment_Nm() const {
+    return air.roll_moment_Nm + shear_roll_moment_Nm + contact.roll_moment_Nm +
+           contact.friction_roll_moment_Nm;
+  }
 };
 
 struct EquilibriumResult {

@@ -336,13 +336,9 @@ Eigen::Vector3d TakeoffRun::bearing_q(const AttitudeLoads& l) const {
   // AttitudeSolver moments are about the load point; the equations of motion take them about
   // the centre of gravity: M_cg = M_load + F (x_cg - x_load). Friction and the air shear (both
   // at the ABS, arm zl) are taken as couples.
-  const double F = l.air.force_N + l.contact.force_N;
+  const double F = l.force_N();
   const double dx = st_.inertia.cg_x_m - st_.load_x_m, dy = st_.inertia.cg_y_m - st_.load_y_m;
-  return {F,
-          l.air.pitch_moment_Nm + l.shear_pitch_moment_Nm + l.contact.pitch_moment_Nm +
-              l.contact.friction_pitch_moment_Nm + F * dx,
-          l.air.roll_moment_Nm + l.shear_roll_moment_Nm + l.contact.roll_moment_Nm +
-              l.contact.friction_roll_moment_Nm + F * dy};
+  return {F, l.pitch_moment_Nm() + F * dx, l.roll_moment_Nm() + F * dy};
 }
 
 TransientHistory TakeoffRun::history_for(double dt) const {
