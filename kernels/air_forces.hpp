@@ -2,6 +2,7 @@
 // Air-bearing force and moments: per-row partial sums (one row per work item, summed in a fixed
 // order), so the result does not depend on the number of threads. The host adds the rows in
 // order. Integrals use the node value over its control volume (p = p_a on the edge nodes).
+#include "kernels/disk_motion.hpp"
 #include "kernels/types.hpp"
 
 namespace liftoff {
@@ -32,10 +33,6 @@ struct AirForceRows {
   }
 };
 
-}  // namespace liftoff
-
-namespace liftoff {
-
 /// Columns of the air shear's per-row partial sums.
 enum AirShearColumn : int { kAsForceX = 0, kAsForceY, kAsColumns };
 
@@ -45,9 +42,8 @@ enum AirShearColumn : int { kAsForceX = 0, kAsForceY, kAsColumns };
 /// and the y-faces between rows j-1 and j (j >= 1) on every column i,
 ///   -(h/2) (p_j - p_{j-1}) p_a dx_i + mu U_y dx_i dy / (h + slip),  dy = y_j - y_{j-1},
 /// with (dx_i, dy_j) the CV widths, h the face spacing and slip = 2 (2 - a) / a lambda_a. The
-/// disk velocity at slider point (x, y) is omega (p_y, -p_x) with
-/// p = r (sin beta, cos beta) + (x - L/2, y - W/2) (solver/bearing.hpp): U_x depends on y only,
-/// U_y on x only, so an x-face's U_x is that of its row and a y-face's U_y that of its column.
+/// disk velocity (kernels/disk_motion.hpp) has U_x depending on y only and U_y on x only, so an
+/// x-face's U_x is that of its row and a y-face's U_y that of its column.
 struct AirShearRows {
   ConstView2D P;             ///< nondimensional pressure p / p_a (nx, ny)
   ConstView2D hx, hy;        ///< face spacings (m): (nx+1, ny) and (nx, ny+1)
@@ -55,15 +51,12 @@ struct AirShearRows {
   ConstView1D wx, wy;        ///< CV widths (m)
   View2D rows;               ///< (ny, kAsColumns)
   double pa = 101325.0, mu = 0.0, slip = 0.0;
-  double omega = 0.0;        ///< rad/s
-  double r_sin = 0.0, r_cos = 0.0;  ///< r sin(skew), r cos(skew) (m)
-  double half_L = 0.0, half_W = 0.0;
+  DiskMotion disk;
   int nx = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int j) const {
     double fx = 0.0, fy = 0.0;
     const double dyj = wy(j);
-    const double py_node = r_cos + (yn(j) - half_W);
-    const double ux = omega * py_node;  // U_x depends on y only
+    const double ux = disk.u_x(yn(j));
     for (int i = 1; i < nx; ++i) {
       const double dx = xn(i) - xn(i - 1), h = hx(i, j);
       fx += -0.5 * h * (P(i, j) - P(i - 1, j)) * pa * dyj + mu * ux * dx * dyj / (h + slip);
@@ -72,7 +65,7 @@ struct AirShearRows {
       const double dy = yn(j) - yn(j - 1);
       for (int i = 0; i < nx; ++i) {
         const double dxi = wx(i), h = hy(i, j);
-        const double vy = -omega * (r_sin + (xn(i) - half_L));
+        const double vy = disk.u_y(xn(i));
         fy += -0.5 * h * (P(i, j) - P(i, j - 1)) * pa * dxi + mu * vy * dxi * dy / (h + slip);
       }
     }

@@ -7,12 +7,20 @@
 
 namespace liftoff {
 
+DiskMotion disk_motion(const OperatingPoint& op, double length_m, double width_m) {
+  DiskMotion m;
+  m.omega = 2.0 * M_PI * op.rpm / 60.0;
+  m.r_sin = op.radius_m * std::sin(op.skew_rad);
+  m.r_cos = op.radius_m * std::cos(op.skew_rad);
+  m.half_L = 0.5 * length_m;
+  m.half_W = 0.5 * width_m;
+  return m;
+}
+
 Vec2 disk_velocity(const OperatingPoint& op, double length_m, double width_m, double x_m,
                    double y_m) {
-  const double omega = 2.0 * M_PI * op.rpm / 60.0;
-  const double px = op.radius_m * std::sin(op.skew_rad) + (x_m - 0.5 * length_m);
-  const double py = op.radius_m * std::cos(op.skew_rad) + (y_m - 0.5 * width_m);
-  return Vec2{omega * py, -omega * px};
+  const DiskMotion m = disk_motion(op, length_m, width_m);
+  return Vec2{m.u_x(y_m), m.u_y(x_m)};
 }
 
 BearingNumbers compute_bearing_numbers(const Grid& grid, const Air& air, double reference_height_m,

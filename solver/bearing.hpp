@@ -10,6 +10,7 @@
 // r (sin beta, cos beta) from the disk centre (beta = skew), so a slider point (x, y) is at
 // p = r (sin beta, cos beta) + (x - L/2, y - W/2) and the disk surface moves there with
 // omega (p_y, -p_x), omega = 2 pi rpm / 60. At the slider centre this is U (cos beta, -sin beta).
+#include "kernels/disk_motion.hpp"
 #include "kernels/types.hpp"
 #include "solver/case.hpp"
 #include "solver/grid.hpp"
@@ -21,6 +22,9 @@ struct OperatingPoint {
   double skew_rad = 0.0;
   double rpm = 0.0;
 };
+
+/// The disk's motion under a slider of length L and width W (kernels/disk_motion.hpp).
+DiskMotion disk_motion(const OperatingPoint& op, double length_m, double width_m);
 
 /// Disk surface velocity (m/s) at slider point (x, y) for a slider of length L and width W.
 Vec2 disk_velocity(const OperatingPoint& op, double length_m, double width_m, double x_m,

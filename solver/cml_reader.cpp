@@ -406,7 +406,7 @@ Case parse_cml(const std::string& run_text, const std::string& run_label,
   }
   Records r(run_text, run_label);
   c.cml.present = true;
-  // CML Air's Reynolds face coefficient (the mean of Q P H^3 over a face's shallowest and
+  // CML Air's Reynolds face coefficient (a two-point rule for Q P H^3 at a face's shallowest and
   // deepest spacing, docs/validation.md): a run.dat is solved with CML's discretisation. A
   // converted TOML case keeps it as numerics.face_rule = "cml".
   c.numerics.face_rule = FaceRule::CmlExtremes;

@@ -562,11 +562,7 @@ AirShear AirShearReducer::reduce(ConstView2D P, ConstView2D h_xface, ConstView2D
   k.pa = pa_;
   k.mu = mu_;
   k.slip = slip_;
-  k.omega = 2.0 * M_PI * op.rpm / 60.0;  // as disk_velocity (solver/bearing.cpp)
-  k.r_sin = op.radius_m * std::sin(op.skew_rad);
-  k.r_cos = op.radius_m * std::cos(op.skew_rad);
-  k.half_L = 0.5 * L_;
-  k.half_W = 0.5 * W_;
+  k.disk = disk_motion(op, L_, W_);
   k.nx = nx_;
   Kokkos::parallel_for("liftoff::AirShear::rows", RangePolicy(0, ny_), k);
   Kokkos::deep_copy(h_rows_, rows_);
