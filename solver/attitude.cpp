@@ -237,7 +237,8 @@ void AttitudeSolver::setup(const Case& c, const Grid& grid, const OperatingPoint
   m.preload = c.suspension.preload_N;
   m.xg = c.suspension.load_x_m >= 0.0 ? c.suspension.load_x_m : 0.5 * m.L;
   m.yg = c.suspension.load_y_m >= 0.0 ? c.suspension.load_y_m : 0.5 * m.W;
-  m.clr = build_clearance(c.slider, grid, std::max(1, c.numerics.grid.geometry_subsamples));
+  m.clr = build_clearance(c.slider, grid, std::max(1, c.numerics.grid.geometry_subsamples),
+                          c.numerics.face_rule == FaceRule::CmlExtremes);
   const int nx = grid.nx(), ny = grid.ny();
   m.h_cv = View2D("liftoff::attitude::h_cv", nx, ny);
   m.h_xf = View2D("liftoff::attitude::h_xface", nx + 1, ny);

@@ -409,6 +409,7 @@ struct RasterRows {
 
   void operator()(int c) const {
     const int nx = grid->nx(), ny = grid->ny(), nxs = nx * s;
+    const bool extremes = xface_lo.data() != nullptr;
     const int nown = shape->rail_count() + 1;
     SliderShape::RowScratch& scr = (*scratch)[c];
     double* val = (*row_buf)[c].data();
@@ -462,8 +463,10 @@ struct RasterRows {
         for (int i = 0; i <= nx; ++i) {
           const double m = xf_row[i] * inv_s;
           xface(i, j) = m;
-          xface_lo(i, j) = std::min(0.0, xf_min[i] - m);
-          xface_hi(i, j) = std::max(0.0, xf_max[i] - m);
+          if (extremes) {
+            xface_lo(i, j) = std::min(0.0, xf_min[i] - m);
+            xface_hi(i, j) = std::max(0.0, xf_max[i] - m);
+          }
         }
       }
       shape->recess_row(grid->y.face_m[j], xsp, nxs, val, nullptr, scr);
@@ -477,8 +480,10 @@ struct RasterRows {
         }
         const double m = sum * inv_s;
         yface(i, j) = m;
-        yface_lo(i, j) = std::min(0.0, lo - m);
-        yface_hi(i, j) = std::max(0.0, hi - m);
+        if (extremes) {
+          yface_lo(i, j) = std::min(0.0, lo - m);
+          yface_hi(i, j) = std::max(0.0, hi - m);
+        }
       }
     }
   }
@@ -541,7 +546,8 @@ std::vector<RecessLevel> group_levels(const Slider& sl, const std::vector<double
 
 }  // namespace
 
-Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples) {
+Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples,
+                          bool face_extremes) {
   ProfileRegion region("liftoff::build_clearance");
   if (subsamples < 1)
     throw InputError("", 0, "geometry_subsamples",
@@ -562,10 +568,13 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
       Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_xface"), nx + 1, ny);
   c.h_recess_yface = HostView2D(
       Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::recess_yface"), nx, ny + 1);
-  HostView2D h_xlo(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::xface_lo"), nx + 1, ny);
-  HostView2D h_xhi(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::xface_hi"), nx + 1, ny);
-  HostView2D h_ylo(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::yface_lo"), nx, ny + 1);
-  HostView2D h_yhi(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::yface_hi"), nx, ny + 1);
+  HostView2D h_xlo, h_xhi, h_ylo, h_yhi;  // empty unless face_extremes
+  if (face_extremes) {
+    h_xlo = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::xface_lo"), nx + 1, ny);
+    h_xhi = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::xface_hi"), nx + 1, ny);
+    h_ylo = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::yface_lo"), nx, ny + 1);
+    h_yhi = HostView2D(Kokkos::ViewAllocateWithoutInitializing("liftoff::Clearance::yface_hi"), nx, ny + 1);
+  }
 
   const std::vector<double> xs = sample_positions(grid.x, s);
   const std::vector<double> ys = sample_positions(grid.y, s);
@@ -600,10 +609,12 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   to_device(c.recess_cv, c.h_recess_cv, "liftoff::Clearance::recess_cv");
   to_device(c.recess_xface, c.h_recess_xface, "liftoff::Clearance::recess_xface");
   to_device(c.recess_yface, c.h_recess_yface, "liftoff::Clearance::recess_yface");
-  to_device(c.xface_lo_m, h_xlo, "liftoff::Clearance::xface_lo");
-  to_device(c.xface_hi_m, h_xhi, "liftoff::Clearance::xface_hi");
-  to_device(c.yface_lo_m, h_ylo, "liftoff::Clearance::yface_lo");
-  to_device(c.yface_hi_m, h_yhi, "liftoff::Clearance::yface_hi");
+  if (face_extremes) {
+    to_device(c.xface_lo_m, h_xlo, "liftoff::Clearance::xface_lo");
+    to_device(c.xface_hi_m, h_xhi, "liftoff::Clearance::xface_hi");
+    to_device(c.yface_lo_m, h_ylo, "liftoff::Clearance::yface_lo");
+    to_device(c.yface_hi_m, h_yhi, "liftoff::Clearance::yface_hi");
+  }
   std::vector<double> cx(nx), wx(nx), cy(ny), wy(ny);
   for (int i = 0; i < nx; ++i) cx[i] = grid.x.cv_centre(i), wx[i] = grid.x.cv_width(i);
   for (int j = 0; j < ny; ++j) cy[j] = grid.y.cv_centre(j), wy[j] = grid.y.cv_width(j);

@@ -108,7 +108,8 @@ struct Clearance {
   /// likewise yface_lo_m, yface_hi_m (nx, ny+1): attitude independent. For CML's face rule
   /// (ReynoldsSolver::set_face_extremes) the face's shallowest and deepest spacing are taken as
   /// h_face + lo and h_face + hi, the reference plane at the face centre: its linear variation
-  /// along the face (pitch or roll times the face length) is left out.
+  /// along the face (pitch or roll times the face length) is left out. Empty unless
+  /// build_clearance was asked for them.
   View2D xface_lo_m, xface_hi_m, yface_lo_m, yface_hi_m;
   /// Control-volume centres and widths (m): plane averages over a CV equal the plane at its centre.
   View1D cv_centre_x_m, cv_centre_y_m, cv_width_x_m, cv_width_y_m;
@@ -129,7 +130,10 @@ struct Clearance {
 /// x = xf[i] + (k + 0.5) * (xf[i+1] - xf[i]) / subsamples, k = 0 .. subsamples-1 (likewise in y);
 /// recess_cv is the mean of recess_at over the subsamples^2 points (x_k, y_l), recess_xface(i, j)
 /// the mean over (xf[i], y_l) and recess_yface(i, j) the mean over (x_k, yf[j]).
-Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples);
+/// face_extremes: also the faces' extremes about their means (xface_lo_m ... yface_hi_m, for
+/// CML's face rule); otherwise those four Views stay empty and nothing is spent on them.
+Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples,
+                          bool face_extremes = false);
 
 /// Spacing fields for an attitude (device kernel): h_cv (nx, ny), h_xface (nx+1, ny),
 /// h_yface (nx, ny+1) in metres. Views must be allocated with those shapes.

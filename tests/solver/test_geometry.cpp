@@ -335,7 +335,16 @@ Slider busy_slider() {
 
 // Every CV and face mean against a brute-force average of recess_at over the same samples.
 void expect_raster_equals_brute_force(const Slider& s, const Grid& g, int ns) {
-  const Clearance c = build_clearance(s, g, ns);
+  const Clearance c = build_clearance(s, g, ns, /*face_extremes=*/true);
+  // without being asked for, the face extremes are not built (and the means are the same)
+  const Clearance plain = build_clearance(s, g, ns);
+  EXPECT_EQ(plain.xface_lo_m.data(), nullptr);
+  EXPECT_EQ(plain.yface_hi_m.data(), nullptr);
+  {
+    auto a = Kokkos::create_mirror_view_and_copy(HostSpace(), c.recess_xface);
+    auto b = Kokkos::create_mirror_view_and_copy(HostSpace(), plain.recess_xface);
+    for (size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a.data()[k], b.data()[k]) << k;
+  }
   const int nx = g.nx(), ny = g.ny();
   auto sample = [&](const Grid1D& d, int i, int k) {
     return d.face_m[i] + (k + 0.5) * (d.face_m[i + 1] - d.face_m[i]) / ns;
