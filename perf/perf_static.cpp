@@ -22,8 +22,6 @@ namespace {
 
 using namespace liftoff;
 
-void uniform(Case& c, int n) { set_uniform_grid(c.numerics.grid, n, n); }
-
 void pico(int n, bool adapted) {
   const std::string run = std::string(LIFTOFF_SHARED_DIR) + "/reference/cml-samples/pico/run.dat";
   if (!std::filesystem::exists(run)) {
@@ -31,7 +29,7 @@ void pico(int n, bool adapted) {
     return;
   }
   Case c = load_case(run);
-  uniform(c, n);
+  set_uniform_grid(c.numerics.grid, n, n);
   c.numerics.grid.adapt = adapted ? 1 : 0;
   const auto t0 = std::chrono::steady_clock::now();
   AttitudeSolver s;
@@ -51,7 +49,7 @@ void pico(int n, bool adapted) {
 
 void nutcracker_tov(int n) {
   Case c = load_case(std::string(LIFTOFF_SOURCE_DIR) + "/examples/nutcracker.toml");
-  uniform(c, n);
+  set_uniform_grid(c.numerics.grid, n, n);
   TakeoffOptions o;
   o.attitude.compute_stiffness = false;
   const TakeoffResult t = quasi_static_takeoff(c, o);
