@@ -22,9 +22,11 @@ enum class FlowFactorKind : int {
 /// Flow-factor model, copied by value into kernels. TV is the table View type (device
 /// TableView, or a host View for host evaluation).
 ///
-/// Fukui–Kaneko table: nodes s_k = s0 + k ds (s = ln D), k = 0..n-1, holding
+/// Fukui–Kaneko table: nodes s_k = s0 + k ds (s = ln D), k = 0..n-1, sampling
 /// R(s) = Q_P(D) - D/6 and dR/ds (R is smooth and bounded in both limits, which keeps the cubic
-/// Hermite interpolation accurate to ~1e-9). Outside the table:
+/// Hermite interpolation accurate to ~1e-9). The Hermite cubic of interval k is stored as its
+/// power-basis coefficients in u = (s - s_k)/ds, coef(4k + m) for u^m, m = 0..3, so that an
+/// evaluation is two Horner sums on one 32-byte record. Outside the table:
 ///  - D < D_min = exp(s0): R continues linearly in s with the end slope. This is the
 ///    free-molecular (Knudsen) asymptote of the exact formula, Q_P ~ -ln(D)/sqrt(pi) + const,
 ///    so Q_P and Q̂ stay finite for D > 0, grow monotonically as D -> 0, and are C1 at D_min.
@@ -38,38 +40,41 @@ struct FlowFactorModel {
   double c1 = 0.0, c2 = 0.0;
   double D0 = 0.0;
   // table
-  TV R, dR;
+  TV coef;  ///< 4 (n - 1) power-basis coefficients (see above)
   double s0 = 0.0, inv_ds = 1.0, ds = 1.0;
   int n = 0;
-  double hi_A = 0.0, hi_B = 0.0;  ///< R = hi_A + hi_B / D above the table
+  double lo_R = 0.0, lo_dR = 0.0;  ///< R and dR/ds at s0 (the linear continuation below)
+  double hi_A = 0.0, hi_B = 0.0;   ///< R = hi_A + hi_B / D above the table
+
+  /// R(ln D) and dR/ds at D > 0 (clamped at 1e-300); inv_D = 1 / D (clamped).
+  KOKKOS_INLINE_FUNCTION void fk_remainder(double D, double& r, double& drds, double& inv_D) const {
+    D = kmath::fmax(D, 1e-300);
+    inv_D = 1.0 / D;
+    const double s = kmath::log(D);
+    const double t = (s - s0) * inv_ds;
+    if (t <= 0.0) {
+      drds = lo_dR;
+      r = lo_R + lo_dR * (s - s0);
+    } else if (t >= static_cast<double>(n - 1)) {
+      r = hi_A + hi_B * inv_D;
+      drds = -hi_B * inv_D;
+    } else {
+      int k = static_cast<int>(t);  // t > 0: truncation is the floor
+      if (k > n - 2) k = n - 2;
+      const double u = t - static_cast<double>(k);
+      const int b = 4 * k;
+      const double a0 = coef(b), a1 = coef(b + 1), a2 = coef(b + 2), a3 = coef(b + 3);
+      r = a0 + u * (a1 + u * (a2 + u * a3));
+      drds = (a1 + u * (2.0 * a2 + u * (3.0 * a3))) * inv_ds;
+    }
+  }
 
   /// Q_P(D) and dQ_P/dD from the table (D > 0).
   KOKKOS_INLINE_FUNCTION void fk_poiseuille(double D, double& qp, double& dqp_dD) const {
-    D = kmath::fmax(D, 1e-300);
-    const double s = kmath::log(D);
-    const double t = (s - s0) * inv_ds;
-    double r, drds;
-    if (t <= 0.0) {
-      drds = dR(0);
-      r = R(0) + drds * (s - s0);
-    } else if (t >= static_cast<double>(n - 1)) {
-      r = hi_A + hi_B / D;
-      drds = -hi_B / D;
-    } else {
-      int k = static_cast<int>(kmath::floor(t));
-      if (k > n - 2) k = n - 2;
-      const double u = t - static_cast<double>(k);
-      const double u2 = u * u, u3 = u2 * u;
-      const double h00 = 2.0 * u3 - 3.0 * u2 + 1.0, h10 = u3 - 2.0 * u2 + u;
-      const double h01 = -2.0 * u3 + 3.0 * u2, h11 = u3 - u2;
-      const double y0 = R(k), y1 = R(k + 1), m0 = dR(k) * ds, m1 = dR(k + 1) * ds;
-      r = h00 * y0 + h10 * m0 + h01 * y1 + h11 * m1;
-      const double d00 = 6.0 * u2 - 6.0 * u, d10 = 3.0 * u2 - 4.0 * u + 1.0;
-      const double d01 = -6.0 * u2 + 6.0 * u, d11 = 3.0 * u2 - 2.0 * u;
-      drds = (d00 * y0 + d10 * m0 + d01 * y1 + d11 * m1) * inv_ds;
-    }
-    qp = r + D / 6.0;
-    dqp_dD = drds / D + 1.0 / 6.0;
+    double r, drds, inv_D;
+    fk_remainder(D, r, drds, inv_D);
+    qp = r + kmath::fmax(D, 1e-300) / 6.0;
+    dqp_dD = drds * inv_D + 1.0 / 6.0;
   }
 
   /// Q̂(zeta) and g = d(Q̂ zeta)/d zeta for zeta = P H.
@@ -83,12 +88,12 @@ struct FlowFactorModel {
       qhat = 1.0 + c1 * K + c2 * K * K;
       g = 1.0 - c2 * K * K;  // d/dz (z + c1 kappa + c2 kappa^2 / z)
     } else {
+      // Q̂ = 6 Q_P / D = 6 R / D + 1 and g = 6 dQ_P/dD = 6 (dR/ds) / D + 1: one division
       const double z = kmath::fmax(zeta, 1e-300);
-      const double D = D0 * z;
-      double qp, dqp;
-      fk_poiseuille(D, qp, dqp);
-      qhat = 6.0 * qp / D;
-      g = 6.0 * dqp;
+      double r, drds, inv_D;
+      fk_remainder(D0 * z, r, drds, inv_D);
+      qhat = 6.0 * r * inv_D + 1.0;
+      g = 6.0 * drds * inv_D + 1.0;
     }
   }
 

@@ -188,19 +188,32 @@ FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, 
     const double Dmax = std::exp(s0 + (n - 1) * ds);
     m.hi_B = -Dmax * hdR(n - 1);
     m.hi_A = hR(n - 1) - m.hi_B / Dmax;
-    View1D dR("liftoff::FlowFactor::R", n), ddR("liftoff::FlowFactor::dR", n);
-    Kokkos::deep_copy(dR, hR);
-    Kokkos::deep_copy(ddR, hdR);
-    m.R = hR;
-    m.dR = hdR;
+    // Power-basis coefficients of each interval's cubic Hermite piece in u = (s - s_k)/ds:
+    // with slopes m_k = ds dR/ds, r(u) = R_k + m_k u + (3 dR - 2 m_k - m_k1) u^2
+    // + (m_k + m_k1 - 2 dR) u^3, dR = R_k1 - R_k.
+    Kokkos::View<double*, HostSpace> hcoef("liftoff::FlowFactor::coef_host", 4 * (n - 1));
+    for (int k = 0; k + 1 < n; ++k) {
+      const double y0 = hR(k), y1 = hR(k + 1), m0 = hdR(k) * ds, m1 = hdR(k + 1) * ds;
+      const double dy = y1 - y0;
+      hcoef(4 * k) = y0;
+      hcoef(4 * k + 1) = m0;
+      hcoef(4 * k + 2) = 3.0 * dy - 2.0 * m0 - m1;
+      hcoef(4 * k + 3) = m0 + m1 - 2.0 * dy;
+    }
+    m.lo_R = hR(0);
+    m.lo_dR = hdR(0);
+    View1D dcoef("liftoff::FlowFactor::coef", 4 * (n - 1));
+    Kokkos::deep_copy(dcoef, hcoef);
+    m.coef = hcoef;
     FlowFactorDevice d;
     d.kind = m.kind;
     d.kappa = m.kappa;
     d.c1 = m.c1;
     d.c2 = m.c2;
     d.D0 = m.D0;
-    d.R = dR;
-    d.dR = ddR;
+    d.coef = dcoef;
+    d.lo_R = m.lo_R;
+    d.lo_dR = m.lo_dR;
     d.s0 = m.s0;
     d.ds = m.ds;
     d.inv_ds = m.inv_ds;
