@@ -392,7 +392,8 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
       throw Error(os.str());
     }
     // linear solve for the step, to the forcing term of this iteration
-    mg_.set_tolerance(forcing(it, r, r_prev));
+    mg_.set_tolerance(single_step ? std::fmax(opt_.linearized_tolerance, opt_.multigrid.tolerance)
+                                  : forcing(it, r, r_prev));
     Kokkos::deep_copy(dP, 0.0);
     const LinearSolveReport lr = linear_solve(st);
     st.linear_cycles += lr.cycles;

@@ -59,6 +59,12 @@ struct ReynoldsOptions {
   /// convergence and the final tolerance are unchanged. forcing_max <= multigrid.tolerance:
   /// every step to multigrid.tolerance.
   double forcing_max = 0.1;
+  /// Relative residual reduction of the linear solve of linearized_steady (the linearised
+  /// responses behind finite-difference Jacobians and stiffnesses). Their own error is second
+  /// order in the attitude step, about (0.25 nm / h)^2 ~ 1e-3 relative at a few nm, so 1e-4
+  /// adds a tenth of that; the converged attitude does not depend on it (only the Newton
+  /// path). Values below multigrid.tolerance are raised to it.
+  double linearized_tolerance = 1e-4;
   static MultigridOptions default_multigrid() {
     MultigridOptions m;
     m.tolerance = 1e-6;
