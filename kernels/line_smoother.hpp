@@ -598,59 +598,90 @@ struct TransposeStencil {
   }
 };
 
-/// Coarse operator R A P, nine-point, in Patankar's convention, per coarse node. R is the
-/// transpose of the weights Q (Q = P: Galerkin; Q from A^T: Petrov-Galerkin).
+/// First half of the coarse operator R A P: the product T = A P on the fine grid, A in matrix
+/// form (diagonal aP, off-diagonals -a_nb). Row (i, j) of A P is non-zero only at coarse nodes
+/// (lo_i + dI, lo_j + dJ), dI, dJ in {-1, 0, 1}, with lo the first of coarse_neighbours (the
+/// fine neighbours' coarse neighbours lie there); it is stored as T(i, j, 3 (dI + 1) + dJ + 1).
 template <bool Nine>
-struct GalerkinOperator {
+struct OperatorTimesProlongation {
   StencilFields A;  // fine
-  ProlongationWeights P, Q;
-  StencilFields C;  // coarse (b untouched)
+  ProlongationWeights P;
+  View3D T;  // (nx, ny, 9)
+  int nx = 0, ny = 0, cx = 2, cy = 2;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    double acc[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};  // [dI+1][dJ+1]
+    // coarse neighbours of the fine rows i - 1 .. i + 1 and columns j - 1 .. j + 1, relative
+    // to lo of row i and column j (the window's centre)
+    int il[3], ih[3], jl[3], jh[3];
+    int loi, loj, unused;
+    coarse_neighbours(i, nx, cx, loi, unused);
+    coarse_neighbours(j, ny, cy, loj, unused);
+    for (int t = 0; t < 3; ++t) {
+      il[t] = ih[t] = jl[t] = jh[t] = 0;
+      const int qi = i - 1 + t, qj = j - 1 + t;
+      if (qi >= 0 && qi < nx) coarse_neighbours(qi, nx, cx, il[t], ih[t]);
+      if (qj >= 0 && qj < ny) coarse_neighbours(qj, ny, cy, jl[t], jh[t]);
+      il[t] -= loi;
+      ih[t] -= loi;
+      jl[t] -= loj;
+      jh[t] -= loj;
+    }
+    // the stencil's entries in matrix form: centre, E, W, N, S (and NE, NW, SE, SW)
+    constexpr int kEntries = Nine ? 9 : 5;
+    const int odi[9] = {0, 1, -1, 0, 0, 1, -1, 1, -1};
+    const int odj[9] = {0, 0, 0, 1, -1, 1, 1, -1, -1};
+    for (int k = 0; k < kEntries; ++k) {
+      const int qi = i + odi[k], qj = j + odj[k];
+      if (qi < 0 || qi >= nx || qj < 0 || qj >= ny) continue;
+      const double apq = k == 0 ? A.aP(i, j) : -neighbour_coef<Nine>(A, i, j, odi[k], odj[k]);
+      if (apq == 0.0) continue;
+      const int ti = odi[k] + 1, tj = odj[k] + 1;
+      const int a0 = il[ti] + 1, a1 = ih[ti] + 1, b0 = jl[tj] + 1, b1 = jh[tj] + 1;
+      acc[a0][b0] += apq * P.w00(qi, qj);
+      if (a1 != a0) acc[a1][b0] += apq * P.w10(qi, qj);
+      if (b1 != b0) {
+        acc[a0][b1] += apq * P.w01(qi, qj);
+        if (a1 != a0) acc[a1][b1] += apq * P.w11(qi, qj);
+      }
+    }
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) T(i, j, 3 * a + b) = acc[a][b];
+  }
+};
+
+/// Second half: the coarse operator R T = R A P, nine-point, in Patankar's convention, per
+/// coarse node. R is the transpose of the weights Q (Q = P: Galerkin; Q from A^T:
+/// Petrov-Galerkin). Together with OperatorTimesProlongation this forms each fine product
+/// once (9 A entries x 4 weights per fine node, 9 x 9 per coarse node) instead of per coarse
+/// node over the whole 5 x 5 fine neighbourhood.
+struct GalerkinOperator {
+  ProlongationWeights Q;
+  View3D T;          // A P on the fine grid (OperatorTimesProlongation)
+  StencilFields C;   // coarse (b untouched)
   int nx = 0, ny = 0, cx = 2, cy = 2, ncx = 0, ncy = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
     double acc[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};  // [dI+1][dJ+1]
     const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
-    // coarse neighbours of the fine rows fi - 2 .. fi + 2 and columns fj - 2 .. fj + 2, and
-    // the slots of the rows and columns fi - 1 .. fi + 1, fj - 1 .. fj + 1 towards (I, J)
-    int ilo[5], ihi[5], jlo[5], jhi[5], as[3], bs[3];
-    for (int t = 0; t < 5; ++t) {
-      const int qi = fi - 2 + t, qj = fj - 2 + t;
-      ilo[t] = ihi[t] = jlo[t] = jhi[t] = 0;
-      if (qi >= 0 && qi < nx) coarse_neighbours(qi, nx, cx, ilo[t], ihi[t]);
-      if (qj >= 0 && qj < ny) coarse_neighbours(qj, ny, cy, jlo[t], jhi[t]);
-    }
-    for (int t = 0; t < 3; ++t) {
-      const int pi = fi - 1 + t, pj = fj - 1 + t;
-      as[t] = (pi < 0 || pi >= nx) ? -1 : coarse_slot(pi, nx, cx, I);
-      bs[t] = (pj < 0 || pj >= ny) ? -1 : coarse_slot(pj, ny, cy, J);
-    }
     for (int pi = fi - 1; pi <= fi + 1; ++pi) {
       if (pi < 0 || pi >= nx) continue;
+      const int a = coarse_slot(pi, nx, cx, I);
+      if (a < 0) continue;
+      int loi, hii;
+      coarse_neighbours(pi, nx, cx, loi, hii);
       for (int pj = fj - 1; pj <= fj + 1; ++pj) {
         if (pj < 0 || pj >= ny) continue;
-        // prolongation_weight(Q, ..., pi, pj, I, J)
-        const double wp = slot_weight(Q, pi, pj, as[pi - fi + 1], bs[pj - fj + 1]);
+        const int b = coarse_slot(pj, ny, cy, J);
+        const double wp = slot_weight(Q, pi, pj, a, b);
         if (wp == 0.0) continue;
-        for (int dj = -1; dj <= 1; ++dj) {
-          const int qj = pj + dj;
-          if (qj < 0 || qj >= ny) continue;
-          for (int di = -1; di <= 1; ++di) {
-            const int qi = pi + di;
-            if (qi < 0 || qi >= nx) continue;
-            const double apq = (di == 0 && dj == 0) ? A.aP(pi, pj)
-                                                    : -neighbour_coef<Nine>(A, pi, pj, di, dj);
-            if (apq == 0.0) continue;
-            const int ti = qi - fi + 2, tj = qj - fj + 2;
-            const int il = ilo[ti], ih = ihi[ti], jl = jlo[tj], jh = jhi[tj];
-            const int Is[2] = {il, ih}, Js[2] = {jl, jh};
-            const double ws[2][2] = {{P.w00(qi, qj), P.w01(qi, qj)}, {P.w10(qi, qj), P.w11(qi, qj)}};
-            for (int a = 0; a < (ih != il ? 2 : 1); ++a)
-              for (int b = 0; b < (jh != jl ? 2 : 1); ++b) {
-                const double wq = ws[a][b];
-                if (wq == 0.0) continue;
-                const int dI = Is[a] - I, dJ = Js[b] - J;
-                if (dI < -1 || dI > 1 || dJ < -1 || dJ > 1) continue;  // cannot happen
-                acc[dI + 1][dJ + 1] += wp * apq * wq;
-              }
+        int loj, hij;
+        coarse_neighbours(pj, ny, cy, loj, hij);
+        for (int eI = -1; eI <= 1; ++eI) {
+          const int kI = I + eI - loi;  // T's window offset of coarse row I + eI
+          if (kI < -1 || kI > 1) continue;  // outside the window: A P is zero there
+          for (int eJ = -1; eJ <= 1; ++eJ) {
+            const int kJ = J + eJ - loj;
+            if (kJ < -1 || kJ > 1) continue;
+            acc[eI + 1][eJ + 1] += wp * T(pi, pj, 3 * (kI + 1) + kJ + 1);
           }
         }
       }

@@ -15,6 +15,7 @@ using HostSpace = Kokkos::HostSpace;
 // j along y (y = 0 edge -> y = W edge).
 using View1D = Kokkos::View<double*, MemSpace>;
 using View2D = Kokkos::View<double**, MemSpace>;
+using View3D = Kokkos::View<double***, MemSpace>;
 using IView2D = Kokkos::View<int**, MemSpace>;
 using ConstView1D = Kokkos::View<const double*, MemSpace>;
 using ConstView2D = Kokkos::View<const double**, MemSpace>;

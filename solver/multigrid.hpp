@@ -97,6 +97,7 @@ class Multigrid {
     ProlongationWeights P;  ///< from the next coarser level to this one (not on the coarsest)
     ProlongationWeights Q;  ///< restriction R = Q^T (Q built like P from the transposed stencil)
     StencilFields AT;       ///< transposed stencil (off-diagonals only), for Q
+    View3D AP;              ///< A P (nx, ny, 9), the first half of the coarse operator
     View1D partial;     ///< per-row sums of squares (deterministic norms)
     View1D partial2;    ///< second per-row partial (Krylov dots)
     HostView1D host_partial;

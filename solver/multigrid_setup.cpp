@@ -70,6 +70,7 @@ void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
       lev.Q.w10 = field(tag, "Q.w10", lx, ly);
       lev.Q.w01 = field(tag, "Q.w01", lx, ly);
       lev.Q.w11 = field(tag, "Q.w11", lx, ly);
+      lev.AP = View3D(tag + ".AP", lx, ly, 9);
       lev.AT.aE = field(tag, "AT.aE", lx, ly);
       lev.AT.aW = field(tag, "AT.aW", lx, ly);
       lev.AT.aN = field(tag, "AT.aN", lx, ly);

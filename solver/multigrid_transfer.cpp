@@ -12,7 +12,7 @@ namespace {
 template <bool Nine>
 void weights_and_operator(const StencilFields& A, StencilFields AT, const View2D& mask,
                           const ProlongationWeights& P, const ProlongationWeights& Q,
-                          const StencilFields& C, int nx, int ny, int cx, int cy, int ncx,
+                          const View3D& T, const StencilFields& C, int nx, int ny, int cx, int cy, int ncx,
                           int ncy, bool petrov) {
   const MDPolicy2D fine({0, 0}, {nx, ny});
   Kokkos::parallel_for("liftoff::Multigrid::edge_weights", fine,
@@ -29,8 +29,10 @@ void weights_and_operator(const StencilFields& A, StencilFields AT, const View2D
     Kokkos::parallel_for("liftoff::Multigrid::centre_weights_t", fine,
                          CentreWeights<Nine>{AT, mask, Q, nx, ny, cx, cy});
   }
+  Kokkos::parallel_for("liftoff::Multigrid::operator_times_prolongation", fine,
+                       OperatorTimesProlongation<Nine>{A, P, T, nx, ny, cx, cy});
   Kokkos::parallel_for("liftoff::Multigrid::galerkin", MDPolicy2D({0, 0}, {ncx, ncy}),
-                       GalerkinOperator<Nine>{A, P, petrov ? Q : P, C, nx, ny, cx, cy, ncx, ncy});
+                       GalerkinOperator{petrov ? Q : P, T, C, nx, ny, cx, cy, ncx, ncy});
 }
 }  // namespace
 
@@ -41,10 +43,10 @@ void Multigrid::coarse_operator(int l) {
   // the solve fell back to Galerkin.
   const bool petrov = transpose_restriction_;
   if (l == 0)
-    weights_and_operator<false>(f.A, f.AT, f.mask, f.P, f.Q, c.A, f.nx, f.ny, f.cx, f.cy, c.nx,
+    weights_and_operator<false>(f.A, f.AT, f.mask, f.P, f.Q, f.AP, c.A, f.nx, f.ny, f.cx, f.cy, c.nx,
                                 c.ny, petrov);
   else
-    weights_and_operator<true>(f.A, f.AT, f.mask, f.P, f.Q, c.A, f.nx, f.ny, f.cx, f.cy, c.nx,
+    weights_and_operator<true>(f.A, f.AT, f.mask, f.P, f.Q, f.AP, c.A, f.nx, f.ny, f.cx, f.cy, c.nx,
                                c.ny, petrov);
 }
 

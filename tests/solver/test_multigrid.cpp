@@ -415,6 +415,97 @@ void failures_name_level_and_cycle() {
 
 }  // namespace
 
+/// The two-stage coarse operator (OperatorTimesProlongation, then GalerkinOperator) against the
+/// dense product Q^T A P formed on the host from the same random stencil and weights, for a
+/// nine-point (coarse-level) and a five-point (finest-level) A, both coarsening directions, one
+/// kept direction and even and odd sizes; also that Q^T A P has nothing outside the nine-point
+/// window that the kernel stores.
+template <bool Nine>
+void galerkin_matches_dense_product(int nx, int ny, int cx, int cy) {
+  const int ncx = cx == 2 ? nx / 2 + 1 : nx, ncy = cy == 2 ? ny / 2 + 1 : ny;
+  auto fld = [](int a, int b) { return View2D("f", a, b); };
+  StencilFields A{fld(nx, ny), fld(nx, ny), fld(nx, ny), fld(nx, ny), fld(nx, ny),
+                  fld(nx, ny), fld(nx, ny), fld(nx, ny), fld(nx, ny), fld(nx, ny)};
+  test::fill_random(A.aP, 4.0, 6.0, 11);
+  View2D* nb[8] = {&A.aE, &A.aW, &A.aN, &A.aS, &A.aNE, &A.aNW, &A.aSE, &A.aSW};
+  for (int k = 0; k < (Nine ? 8 : 4); ++k) test::fill_random(*nb[k], -0.3, 1.0, 20 + k);
+  ProlongationWeights P{fld(nx, ny), fld(nx, ny), fld(nx, ny), fld(nx, ny)};
+  ProlongationWeights Q{fld(nx, ny), fld(nx, ny), fld(nx, ny), fld(nx, ny)};
+  View2D* w[8] = {&P.w00, &P.w10, &P.w01, &P.w11, &Q.w00, &Q.w10, &Q.w01, &Q.w11};
+  for (int k = 0; k < 8; ++k) test::fill_random(*w[k], 0.0, 1.0, 40 + k);
+  View3D T("T", nx, ny, 9);
+  StencilFields C{fld(ncx, ncy), fld(ncx, ncy), fld(ncx, ncy), fld(ncx, ncy), fld(ncx, ncy),
+                  fld(ncx, ncy), fld(ncx, ncy), fld(ncx, ncy), fld(ncx, ncy), fld(ncx, ncy)};
+  Kokkos::parallel_for(MDPolicy2D({0, 0}, {nx, ny}),
+                       OperatorTimesProlongation<Nine>{A, P, T, nx, ny, cx, cy});
+  Kokkos::parallel_for(MDPolicy2D({0, 0}, {ncx, ncy}),
+                       GalerkinOperator{Q, T, C, nx, ny, cx, cy, ncx, ncy});
+
+  // Dense matrices on the host: A (N x N, Patankar: diagonal aP, off-diagonals -a_nb) and the
+  // prolongation P, Q (N x Nc) from the slot rule of ProlongationWeights.
+  auto h = [](const View2D& v) { return Kokkos::create_mirror_view_and_copy(HostSpace(), v); };
+  const int N = nx * ny, Nc = ncx * ncy;
+  Eigen::MatrixXd Ad = Eigen::MatrixXd::Zero(N, N), Pd = Eigen::MatrixXd::Zero(N, Nc),
+                  Qd = Eigen::MatrixXd::Zero(N, Nc);
+  const auto aP = h(A.aP);
+  const decltype(aP) an[8] = {h(A.aE), h(A.aW), h(A.aN), h(A.aS), h(A.aNE), h(A.aNW), h(A.aSE), h(A.aSW)};
+  const int off[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      Ad(i * ny + j, i * ny + j) = aP(i, j);
+      for (int k = 0; k < (Nine ? 8 : 4); ++k) {
+        const int qi = i + off[k][0], qj = j + off[k][1];
+        if (qi >= 0 && qi < nx && qj >= 0 && qj < ny) Ad(i * ny + j, qi * ny + qj) = -an[k](i, j);
+      }
+    }
+  const decltype(aP) wh[8] = {h(P.w00), h(P.w10), h(P.w01), h(P.w11),
+                              h(Q.w00), h(Q.w10), h(Q.w01), h(Q.w11)};
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      int il, ih, jl, jh;
+      coarse_neighbours(i, nx, cx, il, ih);
+      coarse_neighbours(j, ny, cy, jl, jh);
+      for (int m = 0; m < 2; ++m) {
+        Eigen::MatrixXd& D = m == 0 ? Pd : Qd;
+        D(i * ny + j, il * ncy + jl) += wh[4 * m](i, j);
+        if (ih != il) D(i * ny + j, ih * ncy + jl) += wh[4 * m + 1](i, j);
+        if (jh != jl) D(i * ny + j, il * ncy + jh) += wh[4 * m + 2](i, j);
+        if (ih != il && jh != jl) D(i * ny + j, ih * ncy + jh) += wh[4 * m + 3](i, j);
+      }
+    }
+  const Eigen::MatrixXd Cd = Qd.transpose() * Ad * Pd;
+  const double scale = Cd.cwiseAbs().maxCoeff();
+  const auto cP = h(C.aP);
+  const decltype(cP) cn[8] = {h(C.aE), h(C.aW), h(C.aN), h(C.aS), h(C.aNE), h(C.aNW), h(C.aSE), h(C.aSW)};
+  double worst = 0.0, outside = 0.0;
+  for (int I = 0; I < ncx; ++I)
+    for (int J = 0; J < ncy; ++J) {
+      const int row = I * ncy + J;
+      worst = std::fmax(worst, std::fabs(cP(I, J) - Cd(row, row)));
+      for (int k = 0; k < 8; ++k) {
+        const int qI = I + off[k][0], qJ = J + off[k][1];
+        if (qI >= 0 && qI < ncx && qJ >= 0 && qJ < ncy)
+          worst = std::fmax(worst, std::fabs(-cn[k](I, J) - Cd(row, qI * ncy + qJ)));
+        else
+          worst = std::fmax(worst, std::fabs(cn[k](I, J)));  // no coupling off the grid
+      }
+      for (int K = 0; K < ncx; ++K)
+        for (int L = 0; L < ncy; ++L)
+          if (std::abs(K - I) > 1 || std::abs(L - J) > 1)
+            outside = std::fmax(outside, std::fabs(Cd(row, K * ncy + L)));
+    }
+  EXPECT_LE(worst, 1e-13 * scale) << nx << " x " << ny << ", c = " << cx << ", " << cy;
+  EXPECT_EQ(outside, 0.0);
+}
+
+TEST(Multigrid, GalerkinOperatorMatchesDenseProduct) {
+  galerkin_matches_dense_product<true>(9, 8, 2, 2);
+  galerkin_matches_dense_product<true>(10, 7, 2, 1);
+  galerkin_matches_dense_product<false>(11, 12, 2, 2);
+  galerkin_matches_dense_product<false>(6, 9, 1, 2);
+  galerkin_matches_dense_product<true>(6, 6, 2, 2);
+}
+
 TEST(LineSmoother, ZebraSweepSolvesItsLines) { zebra_sweep_solves_its_lines(); }
 TEST(LineSmoother, RelaxationMatchesSparseLU) { relaxation_matches_sparse_lu(); }
 TEST(Multigrid, MatchesSparseLU) { multigrid_matches_sparse_lu(); }
