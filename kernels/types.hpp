@@ -2,6 +2,8 @@
 // The one place that names liftoff's execution and memory spaces, its View aliases and the
 // math functions kernels may call. No other file in kernels/ may test a backend macro.
 #include <Kokkos_Core.hpp>
+
+#include <string>
 #include <type_traits>
 
 namespace liftoff {
@@ -38,6 +40,29 @@ constexpr int kLineBlockContiguous = kHostMemory ? 4 : 1;
 
 using RangePolicy = Kokkos::RangePolicy<ExecSpace>;
 using MDPolicy2D = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>>;
+
+/// One work item per i running f(i, j) for j = 0 .. ny - 1 (see for_nodes).
+template <class F>
+struct NodeRows {
+  F f;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    for (int j = 0; j < ny; ++j) f(i, j);
+  }
+};
+
+/// parallel_for of f(i, j) over an nx x ny range of nodes or faces, for functors whose (i, j)
+/// results do not depend on each other. Host backends take one work item per i with j
+/// innermost (contiguous in LayoutRight, and the functor's Views are read once per row instead
+/// of once per node: MDRange calls the functor through a tile loop); device backends an
+/// MDRange over both. Same results either way.
+template <class F>
+void for_nodes(const std::string& label, int nx, int ny, const F& f) {
+  if constexpr (kHostMemory)
+    Kokkos::parallel_for(label, RangePolicy(0, nx), NodeRows<F>{f, ny});
+  else
+    Kokkos::parallel_for(label, MDPolicy2D({0, 0}, {nx, ny}), f);
+}
 
 // Kokkos 3.4 keeps its math functions in Kokkos::Experimental; 3.7+ in Kokkos::.
 namespace kmath {

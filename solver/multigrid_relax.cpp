@@ -40,10 +40,8 @@ int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, in
 template <bool Nine>
 void pack_direction(const StencilFields& A, const View2D& pack, int nx, int ny, int direction,
                     int block, long colour1) {
-  Kokkos::parallel_for(direction == 0 ? "liftoff::LineSmoother::pack_x"
-                                      : "liftoff::LineSmoother::pack_y",
-                       MDPolicy2D({0, 0}, {nx, ny}),
-                       LinePack<Nine>{A, pack, nx, ny, direction, block, colour1});
+  for_nodes(direction == 0 ? "liftoff::LineSmoother::pack_x" : "liftoff::LineSmoother::pack_y", nx,
+            ny, LinePack<Nine>{A, pack, nx, ny, direction, block, colour1});
 }
 }  // namespace
 

@@ -154,12 +154,11 @@ void Multigrid::build_hierarchy() {
   ProfileRegion region("liftoff::Multigrid::coarse_operators");
   for (int l = 0; l < levels(); ++l) {
     Level& lev = levels_[l];
-    const MDPolicy2D all({0, 0}, {lev.nx, lev.ny});
     pack_lines(l);  // level l's operator is complete (the caller's, or built for l - 1 below)
     if (l == 0)
-      Kokkos::parallel_for("liftoff::Multigrid::mask", all, CouplingMask<false>{lev.A, lev.mask});
+      for_nodes("liftoff::Multigrid::mask", lev.nx, lev.ny, CouplingMask<false>{lev.A, lev.mask});
     else
-      Kokkos::parallel_for("liftoff::Multigrid::mask", all, CouplingMask<true>{lev.A, lev.mask});
+      for_nodes("liftoff::Multigrid::mask", lev.nx, lev.ny, CouplingMask<true>{lev.A, lev.mask});
     if (l + 1 < levels()) coarse_operator(l);
   }
 }

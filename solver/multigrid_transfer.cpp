@@ -14,25 +14,22 @@ void weights_and_operator(const StencilFields& A, StencilFields AT, const View2D
                           const ProlongationWeights& P, const ProlongationWeights& Q,
                           const View3D& T, const StencilFields& C, int nx, int ny, int cx, int cy, int ncx,
                           int ncy, bool petrov) {
-  const MDPolicy2D fine({0, 0}, {nx, ny});
-  Kokkos::parallel_for("liftoff::Multigrid::edge_weights", fine,
-                       EdgeWeights<Nine>{A, mask, P, nx, ny, cx, cy});
-  Kokkos::parallel_for("liftoff::Multigrid::centre_weights", fine,
-                       CentreWeights<Nine>{A, mask, P, nx, ny, cx, cy});
+  for_nodes("liftoff::Multigrid::edge_weights", nx, ny, EdgeWeights<Nine>{A, mask, P, nx, ny, cx, cy});
+  for_nodes("liftoff::Multigrid::centre_weights", nx, ny,
+            CentreWeights<Nine>{A, mask, P, nx, ny, cx, cy});
   if (petrov) {
     AT.aP = A.aP;
     AT.b = A.b;
-    Kokkos::parallel_for("liftoff::Multigrid::transpose", fine,
-                         TransposeStencil<Nine>{A, AT, nx, ny});
-    Kokkos::parallel_for("liftoff::Multigrid::edge_weights_t", fine,
-                         EdgeWeights<Nine>{AT, mask, Q, nx, ny, cx, cy});
-    Kokkos::parallel_for("liftoff::Multigrid::centre_weights_t", fine,
-                         CentreWeights<Nine>{AT, mask, Q, nx, ny, cx, cy});
+    for_nodes("liftoff::Multigrid::transpose", nx, ny, TransposeStencil<Nine>{A, AT, nx, ny});
+    for_nodes("liftoff::Multigrid::edge_weights_t", nx, ny,
+              EdgeWeights<Nine>{AT, mask, Q, nx, ny, cx, cy});
+    for_nodes("liftoff::Multigrid::centre_weights_t", nx, ny,
+              CentreWeights<Nine>{AT, mask, Q, nx, ny, cx, cy});
   }
-  Kokkos::parallel_for("liftoff::Multigrid::operator_times_prolongation", fine,
-                       OperatorTimesProlongation<Nine>{A, P, T, nx, ny, cx, cy});
-  Kokkos::parallel_for("liftoff::Multigrid::galerkin", MDPolicy2D({0, 0}, {ncx, ncy}),
-                       GalerkinOperator{petrov ? Q : P, T, C, nx, ny, cx, cy, ncx, ncy});
+  for_nodes("liftoff::Multigrid::operator_times_prolongation", nx, ny,
+            OperatorTimesProlongation<Nine>{A, P, T, nx, ny, cx, cy});
+  for_nodes("liftoff::Multigrid::galerkin", ncx, ncy,
+            GalerkinOperator{petrov ? Q : P, T, C, nx, ny, cx, cy, ncx, ncy});
 }
 }  // namespace
 
@@ -54,7 +51,7 @@ void Multigrid::restrict_residual(int l) {
   const Level& f = levels_[l];
   const Level& c = levels_[l + 1];
   RestrictResidual op{f.r, transpose_restriction_ ? f.Q : f.P, c.A.b, c.x, f.nx, f.ny, f.cx, f.cy};
-  Kokkos::parallel_for("liftoff::Multigrid::restrict", MDPolicy2D({0, 0}, {c.nx, c.ny}), op);
+  for_nodes("liftoff::Multigrid::restrict", c.nx, c.ny, op);
 }
 
 void Multigrid::prolong(int l, double scale, bool overwrite) {

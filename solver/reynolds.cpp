@@ -294,9 +294,9 @@ void ReynoldsSolver::run_assembly(Assembly a, ConstView2D P, bool assemble) cons
   a.faces.derivatives = assemble;
   a.cells.P = P;
   a.cells.assemble = assemble;
-  Kokkos::parallel_for("liftoff::Reynolds::face_fluxes", policy(nx_ + 1, ny_ + 1), a.faces);
-  Kokkos::parallel_for(assemble ? "liftoff::Reynolds::assemble" : "liftoff::Reynolds::residual",
-                       policy(nx_, ny_), a.cells);
+  for_nodes("liftoff::Reynolds::face_fluxes", nx_ + 1, ny_ + 1, a.faces);
+  for_nodes(assemble ? "liftoff::Reynolds::assemble" : "liftoff::Reynolds::residual", nx_, ny_,
+            a.cells);
 }
 
 double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
