@@ -608,7 +608,7 @@ struct OperatorTimesProlongation {
   ProlongationWeights P;
   View3D T;  // (nx, ny, 9)
   int nx = 0, ny = 0, cx = 2, cy = 2;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(const int i, const int j) const {
     double acc[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};  // [dI+1][dJ+1]
     // coarse neighbours of the fine rows i - 1 .. i + 1 and columns j - 1 .. j + 1, relative
     // to lo of row i and column j (the window's centre)
@@ -659,7 +659,7 @@ struct GalerkinOperator {
   View3D T;          // A P on the fine grid (OperatorTimesProlongation)
   StencilFields C;   // coarse (b untouched)
   int nx = 0, ny = 0, cx = 2, cy = 2, ncx = 0, ncy = 0;
-  KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(const int I, const int J) const {
     double acc[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};  // [dI+1][dJ+1]
     const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
     for (int pi = fi - 1; pi <= fi + 1; ++pi) {
@@ -709,7 +709,7 @@ struct RestrictResidual {
   int nx = 0, ny = 0, cx = 2, cy = 2;
   // Sum over the fine neighbourhood in the order pi, then pj, of w r with w =
   // prolongation_weight (the slots found once per fine row and column).
-  KOKKOS_INLINE_FUNCTION void operator()(const int I, const int J) const {
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(const int I, const int J) const {
     const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
     int bs[3];
     for (int t = 0; t < 3; ++t) {
