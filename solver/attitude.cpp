@@ -253,6 +253,7 @@ void AttitudeSolver::setup(const Case& c, const Grid& grid, const OperatingPoint
   m.quadratic_stop = false;
   m.have_ff = false;
   m.ropt.throw_on_nonconvergence = true;
+  m.ropt.hierarchy_reuse = m.opt.hierarchy_reuse;
   m.setup_reynolds();
   m.reducer.setup(grid, c.air.ambient_pressure_Pa);
   m.shear.setup(grid, c.air, m.L, m.W);
@@ -343,6 +344,7 @@ void AttitudeSolver::set_reynolds_tolerance(double tolerance, bool quadratic_sto
 
 void AttitudeSolver::set_pressure(ConstView2D P) { Kokkos::deep_copy(impl_->P, P); }
 
+void AttitudeSolver::refresh_hierarchy() { impl_->rey.refresh_hierarchy(); }
 void AttitudeSolver::set_max_iterations(int n) { impl_->opt.max_iterations = std::max(1, n); }
 int AttitudeSolver::max_iterations() const { return impl_->opt.max_iterations; }
 

@@ -48,6 +48,9 @@ struct AttitudeOptions {
   /// (and at least max_step_height_nm), and of pitch/roll (urad).
   double max_step_fraction = 0.6, max_step_height_nm = 2.0, max_step_angle_urad = 200.0;
   bool compute_stiffness = true;
+  /// ReynoldsOptions::hierarchy_reuse of the Reynolds solver (0: a multigrid build per linear
+  /// solve). The take-off run sets it; refresh_hierarchy() starts a new build.
+  int hierarchy_reuse = 0;
   /// Convergence log lines (one per Newton iteration) go here when set.
   std::function<void(const std::string&)> log;
 };
@@ -148,6 +151,8 @@ class AttitudeSolver {
   /// Nonlinear tolerance of the Reynolds solves from now on (default: numerics.reynolds_tolerance).
   /// quadratic_stop: see ReynoldsSolver::set_tolerance.
   void set_reynolds_tolerance(double tolerance, bool quadratic_stop = false);
+  /// The next linear solve rebuilds the multigrid's coarse levels (AttitudeOptions::hierarchy_reuse).
+  void refresh_hierarchy();
   /// Sets the current pressure (the warm start of the next solve); P is (nx, ny), p / p_a.
   void set_pressure(ConstView2D P);
   /// Newton iteration limit of the next solves (AttitudeOptions::max_iterations).

@@ -81,6 +81,12 @@ class Multigrid {
   const MultigridOptions& options() const { return options_; }
   /// Changes options().tolerance for the next solves (no new set-up).
   void set_tolerance(double tolerance) { options_.tolerance = tolerance; }
+  /// With reuse, the next Krylov solves (options().krylov) keep the coarse levels (transfer
+  /// weights and Galerkin operators) built by the last solve that built them and refresh only
+  /// the finest level's line packs and mask: a cheaper, weaker preconditioner for a system close
+  /// to that one. The answer still meets the tolerance. Without (the default) every solve
+  /// rebuilds; so does a solve with no hierarchy for this size yet.
+  void set_reuse_coarse(bool reuse) { reuse_coarse_ = reuse; }
 
  private:
   struct Level {
@@ -133,6 +139,10 @@ class Multigrid {
   std::vector<Level> levels_;
   int cycle_index_ = 0;  ///< for error messages
   bool transpose_restriction_ = true;  ///< this solve's restriction (see MultigridOptions)
+  bool reuse_coarse_ = false;          ///< set_reuse_coarse
+  bool hierarchy_built_ = false;       ///< the coarse levels exist (built by a Krylov solve)
+  /// build_hierarchy(), or with reuse_coarse_ and a hierarchy only the finest level's refresh.
+  void prepare_hierarchy();
   /// After a cycle: switch to Galerkin and rebuild the coarse levels if the residual grew.
   void guard_restriction(const MultigridResult& res);
 };

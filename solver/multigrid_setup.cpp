@@ -18,6 +18,7 @@ View2D field(const std::string& tag, const char* name, int nx, int ny) {
 }  // namespace
 
 void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
+  hierarchy_built_ = false;
   ProfileRegion region("liftoff::Multigrid::setup");
   LIFTOFF_REQUIRE(nx >= 1 && ny >= 1, "Multigrid::setup: grid " + std::to_string(nx) + " x " +
                                           std::to_string(ny) + " is empty");
@@ -150,8 +151,20 @@ void Multigrid::bind_fine(const Stencil5& A, View2D x) {
   f.x = x;
 }
 
+void Multigrid::prepare_hierarchy() {
+  if (!(reuse_coarse_ && hierarchy_built_)) {
+    build_hierarchy();
+    hierarchy_built_ = true;
+    return;
+  }
+  Level& f = levels_[0];
+  pack_lines(0);
+  for_nodes("liftoff::Multigrid::mask", f.nx, f.ny, CouplingMask<false>{f.A, f.mask});
+}
+
 void Multigrid::build_hierarchy() {
   ProfileRegion region("liftoff::Multigrid::coarse_operators");
+  hierarchy_built_ = false;  // set again by prepare_hierarchy (the Krylov path) only
   for (int l = 0; l < levels(); ++l) {
     Level& lev = levels_[l];
     pack_lines(l);  // level l's operator is complete (the caller's, or built for l - 1 below)

@@ -229,7 +229,7 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
   Kokkos::Timer timer;
   bind_fine(A, x);
   transpose_restriction_ = false;
-  build_hierarchy();
+  prepare_hierarchy();
   Level& f = levels_[0];
   const int nx = f.nx, ny = f.ny;
   const RangePolicy rows(0, nx);

@@ -1,5 +1,6 @@
 #include "solver/reynolds.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -120,6 +121,7 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
   A_.aS = View2D("liftoff::Reynolds::aS", nx_, ny_);
   A_.b = View2D("liftoff::Reynolds::b", nx_, ny_);
   direct_ready_ = false;
+  solves_since_build_ = -1;
   if (opt_.linear_solver == LinearSolverKind::Direct) {
     direct_.setup(nx_, ny_);
     direct_ready_ = true;
@@ -156,18 +158,43 @@ double ReynoldsSolver::forcing(int iteration, double r, double r_prev) const {
 
 LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {
   if (linear_) return linear_(A_, dP_);
+  auto report = [&st](const MultigridResult& m) {
+    LinearSolveReport r;
+    r.cycles = m.cycles;
+    r.initial_residual = m.initial_residual;
+    r.final_residual = m.final_residual;
+    r.seconds = m.seconds;
+    r.converged = true;
+    st.linear_factors.push_back(m.convergence_factor);
+    return r;
+  };
   if (opt_.linear_solver == LinearSolverKind::Multigrid && st.direct_fallbacks == 0) {
+    const bool reuse = opt_.hierarchy_reuse > 1 && opt_.multigrid.krylov &&
+                       solves_since_build_ >= 1 && solves_since_build_ < opt_.hierarchy_reuse;
+    if (reuse) {
+      mg_.set_reuse_coarse(true);
+      MultigridResult m;
+      bool ok = false;
+      try {
+        m = mg_.solve(A_, dP_);
+        ok = m.converged;
+      } catch (const Error&) {
+      }
+      mg_.set_reuse_coarse(false);
+      if (ok) {
+        // too slow on the old coarse levels: the next solve builds new ones
+        solves_since_build_ = m.cycles > 2 * std::max(build_cycles_, 1) ? -1 : solves_since_build_ + 1;
+        return report(m);
+      }
+      Kokkos::deep_copy(dP_, 0.0);  // failed on the old levels: redo with a fresh build
+    }
+    solves_since_build_ = -1;
     try {
       const MultigridResult m = mg_.solve(A_, dP_);
       if (m.converged) {
-        LinearSolveReport r;
-        r.cycles = m.cycles;
-        r.initial_residual = m.initial_residual;
-        r.final_residual = m.final_residual;
-        r.seconds = m.seconds;
-        r.converged = true;
-        st.linear_factors.push_back(m.convergence_factor);
-        return r;
+        solves_since_build_ = 1;
+        build_cycles_ = m.cycles;
+        return report(m);
       }
     } catch (const Error&) {
       // fall through to the direct solver for this step (counted in the stats)

@@ -65,6 +65,14 @@ struct ReynoldsOptions {
   /// adds a tenth of that; the converged attitude does not depend on it (only the Newton
   /// path). Values below multigrid.tolerance are raised to it.
   double linearized_tolerance = 1e-4;
+  /// Coarse-level reuse across linear solves (multigrid with krylov): one build of the
+  /// multigrid's transfer weights and coarse operators serves up to this many linear solves
+  /// (steps of this and later solve calls); 0 or 1 builds at every linear solve (the default).
+  /// A reusing solve that needs more than twice the cycles of the last building solve, or
+  /// fails, ends the reuse (a failed one is redone with a fresh build). The answer meets the same
+  /// tolerance either way; the rounding depends on the history since the last build
+  /// (refresh_hierarchy starts a new one: the take-off run calls it at every checkpoint step).
+  int hierarchy_reuse = 0;
   static MultigridOptions default_multigrid() {
     MultigridOptions m;
     m.tolerance = 1e-6;
@@ -109,6 +117,9 @@ class ReynoldsSolver {
   /// Low-level setup with explicit flow factor and bearing numbers (tests, 1-D verification).
   void setup(const Grid& grid, FlowFactor ff, BearingNumbers bn, double reference_height_m,
              ReynoldsOptions opt = {});
+
+  /// The next linear solve rebuilds the multigrid's coarse levels (ReynoldsOptions::hierarchy_reuse).
+  void refresh_hierarchy() { solves_since_build_ = -1; }
 
   /// Replaces the built-in linear solvers (options().linear_solver) by any function. It must
   /// solve the Stencil5 for the delta (x = 0 on entry) and return what it did.
@@ -198,6 +209,8 @@ class ReynoldsSolver {
   Stencil5 A_;
   DirectSolver direct_;
   bool direct_ready_ = false;
+  int solves_since_build_ = -1;  ///< linear solves on the current coarse levels (-1: none)
+  int build_cycles_ = 0;         ///< cycles of the last solve that built them
   Multigrid mg_;
   LinearSolverFn linear_;
 };

@@ -271,6 +271,9 @@ void TakeoffRun::setup() {
   preload_ = c_.suspension.preload_N;
   AttitudeOptions ao;
   ao.compute_stiffness = false;
+  // One multigrid build serves several linear solves (time steps change the system little);
+  // every checkpoint step starts a new build, so a resumed run repeats the same sequence.
+  ao.hierarchy_reuse = opt_.hierarchy_reuse;
   solver_.setup(c_, op_, ao);
   nx_ = solver_.grid().nx();
   ny_ = solver_.grid().ny();
@@ -571,8 +574,10 @@ void TakeoffRun::accept(const HistoryRow& row) {
   if (std::fabs(pitch_rate) > dyn_.decay_pitch_rate_rad_per_s || row.time_s <= dyn_.start_time_s)
     last_active_t_ = row.time_s;
   maybe_snapshot(row.time_s, row.disk_rpm, last_att_, last_loads_, solver_, false);
-  if (dyn_.checkpoint_every > 0 && steps_ % dyn_.checkpoint_every == 0 && !dir_.empty())
-    write_checkpoint();
+  if (dyn_.checkpoint_every > 0 && steps_ % dyn_.checkpoint_every == 0) {
+    solver_.refresh_hierarchy();  // with or without a file: the same solves either way
+    if (!dir_.empty()) write_checkpoint();
+  }
   report_progress(false);
 }
 
@@ -778,6 +783,7 @@ void TakeoffRun::write_checkpoint() {
 }
 
 void TakeoffRun::read_checkpoint() {
+  solver_.refresh_hierarchy();  // as the uninterrupted run did at this checkpoint step
   const fs::path path = dir_ / "checkpoint.bin";
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path.string(), 0, "checkpoint", "cannot read the checkpoint");  // run() checked it exists

@@ -68,6 +68,10 @@ struct TakeoffRunOptions {
   /// instead of the rest equilibrium (tests: a disturbed slider at full speed settles).
   bool release = false;
   Attitude release_attitude;
+  /// Linear solves served by one build of the multigrid's coarse levels in the Reynolds solves
+  /// (ReynoldsOptions::hierarchy_reuse; 1: a build per solve). Every checkpoint step starts a
+  /// new build, so --resume repeats the uninterrupted run bit for bit.
+  int hierarchy_reuse = 16;
 };
 
 struct TakeoffRunResult {

@@ -8,6 +8,8 @@
 //  - hybrid and fully dynamic runs give the same TOV within 5 % (fast ramp, coarse grid).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -93,6 +95,44 @@ bool same_rows(const std::vector<HistoryRow>& a, const std::vector<HistoryRow>& 
     }
   }
   return true;
+}
+
+/// Reusing the multigrid's coarse levels across the Reynolds solves (the default,
+/// TakeoffRunOptions::hierarchy_reuse) changes only how the linear steps converge, not what
+/// they converge to: the start-up history agrees with a build per solve to 1e-9, a thousandth
+/// of the take-off's Reynolds tolerance (1e-6; measured: ~1e-14).
+void hierarchy_reuse_keeps_the_history() {
+  Case c = nutcracker(33);
+  c.dynamics.mode = Dynamics::Mode::Dynamic;
+  c.dynamics.start_time_s = 2e-6;
+  c.dynamics.end_time_s = 40e-6;
+  c.dynamics.adaptive = false;
+  c.dynamics.dt_s = 0.5e-6;
+  c.dynamics.checkpoint_every = 0;
+  TakeoffRunOptions o;
+  o.hierarchy_reuse = 1;
+  const TakeoffRunResult ref = run_takeoff(c, o);
+  o.hierarchy_reuse = 16;
+  const TakeoffRunResult re = run_takeoff(c, o);
+  ASSERT_TRUE(ref.completed) << ref.message;
+  ASSERT_TRUE(re.completed) << re.message;
+  ASSERT_EQ(ref.history.size(), re.history.size());
+  ASSERT_GT(ref.history.size(), 50u);
+  double dh = 0.0, dp = 0.0, dr = 0.0, df = 0.0;
+  for (size_t k = 0; k < ref.history.size(); ++k) {
+    const HistoryRow &a = ref.history[k], &b = re.history[k];
+    dh = std::fmax(dh, std::fabs(a.te_fly_height_m - b.te_fly_height_m) / a.te_fly_height_m);
+    dp = std::fmax(dp, std::fabs(a.pitch_rad - b.pitch_rad) / std::fabs(a.pitch_rad));
+    dr = std::fmax(dr, std::fabs(a.roll_rad - b.roll_rad) / std::fabs(a.pitch_rad));
+    df = std::fmax(df, std::fabs(a.air_force_N - b.air_force_N) / c.suspension.preload_N);
+  }
+  std::printf("hierarchy reuse: max relative differences fly height %.2e, pitch %.2e, roll %.2e, air force "
+              "%.2e; dynamic phase %.3f s (a build per solve: %.3f s)\n",
+              dh, dp, dr, df, re.dynamic_wall_time_s, ref.dynamic_wall_time_s);
+  EXPECT_LE(dh, 1e-9);
+  EXPECT_LE(dp, 1e-9);
+  EXPECT_LE(dr, 1e-9);
+  EXPECT_LE(df, 1e-9);
 }
 
 void resume_equals_the_uninterrupted_run() {
@@ -251,6 +291,7 @@ void modal_suspension_equals_the_lumped_one() {
 
 TEST(Takeoff, ReleasedSliderSettlesToTheStaticAttitude) { released_slider_settles_to_the_static_attitude(); }
 TEST(Takeoff, ResumeEqualsTheUninterruptedRun) { resume_equals_the_uninterrupted_run(); }
+TEST(Takeoff, HierarchyReuseKeepsTheHistory) { hierarchy_reuse_keeps_the_history(); }
 TEST(Takeoff, ThePapersSequenceAndTheFrictionTrend) { the_papers_sequence_and_the_friction_trend(); }
 TEST(Takeoff, HybridAndDynamicAgree) { hybrid_and_dynamic_agree(); }
 TEST(Takeoff, ModalSuspensionEqualsTheLumpedOne) { modal_suspension_equals_the_lumped_one(); }
