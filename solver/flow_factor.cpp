@@ -205,30 +205,22 @@ FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, 
     View1D dcoef("liftoff::FlowFactor::coef", 4 * (n - 1));
     Kokkos::deep_copy(dcoef, hcoef);
     m.coef = hcoef;
-    FlowFactorDevice d;
-    d.kind = m.kind;
-    d.kappa = m.kappa;
-    d.c1 = m.c1;
-    d.c2 = m.c2;
-    d.D0 = m.D0;
-    d.coef = dcoef;
-    d.lo_R = m.lo_R;
-    d.lo_dR = m.lo_dR;
-    d.s0 = m.s0;
-    d.ds = m.ds;
-    d.inv_ds = m.inv_ds;
-    d.n = m.n;
-    d.hi_A = m.hi_A;
-    d.hi_B = m.hi_B;
-    ff.device = d;
-  } else {
-    FlowFactorDevice d;
-    d.kind = m.kind;
-    d.kappa = m.kappa;
-    d.c1 = m.c1;
-    d.c2 = m.c2;
-    ff.device = d;
+    ff.device.coef = dcoef;
   }
+  // the device model: the host model's scalars, with the device copy of the table
+  ff.device.kind = m.kind;
+  ff.device.kappa = m.kappa;
+  ff.device.c1 = m.c1;
+  ff.device.c2 = m.c2;
+  ff.device.D0 = m.D0;
+  ff.device.s0 = m.s0;
+  ff.device.ds = m.ds;
+  ff.device.inv_ds = m.inv_ds;
+  ff.device.n = m.n;
+  ff.device.lo_R = m.lo_R;
+  ff.device.lo_dR = m.lo_dR;
+  ff.device.hi_A = m.hi_A;
+  ff.device.hi_B = m.hi_B;
   ff.host = m;
   return ff;
 }
