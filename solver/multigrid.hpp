@@ -143,6 +143,8 @@ class Multigrid {
   bool hierarchy_built_ = false;       ///< the coarse levels exist (built by a Krylov solve)
   /// build_hierarchy(), or with reuse_coarse_ and a hierarchy only the finest level's refresh.
   void prepare_hierarchy();
+  /// Level l's line packs and coupling mask from its current operator.
+  void refresh_level(int l);
   /// After a cycle: switch to Galerkin and rebuild the coarse levels if the residual grew.
   void guard_restriction(const MultigridResult& res);
 };

@@ -157,21 +157,23 @@ void Multigrid::prepare_hierarchy() {
     hierarchy_built_ = true;
     return;
   }
-  Level& f = levels_[0];
-  pack_lines(0);
-  for_nodes("liftoff::Multigrid::mask", f.nx, f.ny, CouplingMask<false>{f.A, f.mask});
+  refresh_level(0);
+}
+
+void Multigrid::refresh_level(int l) {
+  Level& lev = levels_[l];
+  pack_lines(l);
+  if (l == 0)
+    for_nodes("liftoff::Multigrid::mask", lev.nx, lev.ny, CouplingMask<false>{lev.A, lev.mask});
+  else
+    for_nodes("liftoff::Multigrid::mask", lev.nx, lev.ny, CouplingMask<true>{lev.A, lev.mask});
 }
 
 void Multigrid::build_hierarchy() {
   ProfileRegion region("liftoff::Multigrid::coarse_operators");
   hierarchy_built_ = false;  // set again by prepare_hierarchy (the Krylov path) only
   for (int l = 0; l < levels(); ++l) {
-    Level& lev = levels_[l];
-    pack_lines(l);  // level l's operator is complete (the caller's, or built for l - 1 below)
-    if (l == 0)
-      for_nodes("liftoff::Multigrid::mask", lev.nx, lev.ny, CouplingMask<false>{lev.A, lev.mask});
-    else
-      for_nodes("liftoff::Multigrid::mask", lev.nx, lev.ny, CouplingMask<true>{lev.A, lev.mask});
+    refresh_level(l);  // level l's operator is complete (the caller's, or built for l - 1 below)
     if (l + 1 < levels()) coarse_operator(l);
   }
 }
