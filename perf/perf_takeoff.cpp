@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
     std::printf("perf_takeoff: %d OpenMP threads (Kokkos %s)\n", Kokkos::DefaultExecutionSpace().concurrency(),
                 Kokkos::DefaultExecutionSpace::name());
     std::printf("1. start-up steps: fixed dt %.3g s, disk starting at t = 0, %ld steps\n", dt, steps);
-    std::printf("%8s %12s %14s %16s %14s %12s\n", "grid", "ms/step", "evals/step", "newton/solve", "ms/eval",
-                "CML/this");
+    std::printf("%8s %12s %14s %16s %14s %14s %12s\n", "grid", "ms/step", "evals/step", "newton/solve",
+                "cycles/newton", "ms/eval", "CML/this");
     for (int n : grids) {
       liftoff::Case c = nutcracker(n);
       c.dynamics.mode = liftoff::Dynamics::Mode::Dynamic;
@@ -72,8 +72,10 @@ int main(int argc, char** argv) {
       const double per_step = r.dynamic_wall_time_s / r.steps * 1e3;
       const double evals = r.mean_coupling_iterations;
       const double solves = static_cast<double>(r.reynolds_solves);
-      std::printf("%5dx%-3d %12.3f %14.2f %16.2f %14.3f %12s  (set-up and rest %.2f s)\n", n, n, per_step,
-                  evals, r.reynolds_iterations / std::max(1.0, solves), r.dynamic_wall_time_s / solves * 1e3,
+      std::printf("%5dx%-3d %12.3f %14.2f %16.2f %14.2f %14.3f %12s  (set-up and rest %.2f s)\n", n, n, per_step,
+                  evals, r.reynolds_iterations / std::max(1.0, solves),
+                  static_cast<double>(r.linear_cycles) / std::max(1L, r.reynolds_iterations),
+                  r.dynamic_wall_time_s / solves * 1e3,
                   n == 66 ? std::to_string(12.1 / per_step).substr(0, 5).c_str() : "-",
                   wall - r.dynamic_wall_time_s);
     }

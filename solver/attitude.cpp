@@ -111,6 +111,7 @@ struct AttitudeSolver::Impl {
   int solves = 0;
   int linearized_solves = 0;  // linearised responses (evaluate(a, true))
   long reynolds_iterations = 0;
+  long linear_cycles = 0;  // multigrid cycles of those iterations (direct solves count 1)
   double reynolds_seconds = 0.0;
 
   /// Coulomb friction needs sliding: none on a disk at rest.
@@ -151,6 +152,7 @@ struct AttitudeSolver::Impl {
                                        : rey.solve_steady(h_cv, h_xf, h_yf, P);
       ++(linearized ? linearized_solves : solves);
       reynolds_iterations += st.iterations;
+      linear_cycles += st.linear_cycles;
       reynolds_seconds += st.seconds;
     } else {
       Kokkos::deep_copy(P, 1.0);  // no disk motion: ambient pressure, no air-bearing force
@@ -332,6 +334,7 @@ AttitudeLoads AttitudeSolver::evaluate_transient(const Attitude& a, const Transi
   const SolveStats st = m.rey.solve_transient(m.h_cv, m.h_xf, m.h_yf, hist, m.P);
   ++m.solves;
   m.reynolds_iterations += st.iterations;
+  m.linear_cycles += st.linear_cycles;
   m.reynolds_seconds += st.seconds;
   return m.loads_at(a);
 }
@@ -354,6 +357,7 @@ void AttitudeSolver::set_warm_start(ConstView2D P) {
 }
 long AttitudeSolver::reynolds_solve_count() const { return impl_->solves; }
 long AttitudeSolver::reynolds_iteration_count() const { return impl_->reynolds_iterations; }
+long AttitudeSolver::linear_cycle_count() const { return impl_->linear_cycles; }
 
 void AttitudeSolver::min_spacing(const Attitude& a, double& s_m, double& x_m, double& y_m) const {
   const Impl& m = *impl_;

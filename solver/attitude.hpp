@@ -163,6 +163,8 @@ class AttitudeSolver {
   /// Reynolds solves and their nonlinear iterations so far (all evaluations).
   long reynolds_solve_count() const;
   long reynolds_iteration_count() const;
+  /// Multigrid cycles of those iterations' linear solves (a direct solve counts 1).
+  long linear_cycle_count() const;
   /// Newton search from `initial`. Never throws for a slider that cannot fly or a search that
   /// does not converge: the result then has converged = false and a message saying why.
   EquilibriumResult solve(const Attitude& initial);

@@ -34,7 +34,8 @@ struct MultigridOptions {
   /// F cycles always use Galerkin (with it they diverged on graded grids).
   bool transpose_restriction = false;
   /// true: solve() runs BiCGStab (van der Vorst 1992) right-preconditioned by one cycle of this
-  /// multigrid per preconditioner application (two cycles per iteration; cycles and
+  /// multigrid per preconditioner application (two cycles per iteration, one for an iteration
+  /// whose half step meets the tolerance; cycles and
   /// convergence_factor count cycles, history holds the residual after every iteration).
   /// Robust on the non-symmetric Reynolds Newton systems (docs/multigrid.md). Galerkin only.
   bool krylov = false;

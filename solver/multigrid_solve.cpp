@@ -272,6 +272,19 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
     alpha = rho / rhat_v;
     Kokkos::parallel_for("liftoff::Multigrid::krylov_half_step", rows,
                          KrylovHalfStep{ks_, kr_, kv_, alpha, f.partial, ny});
+    const double half_norm = std::sqrt(sum_partial(f.partial));
+    if (half_norm <= target) {
+      // converged at the half step: x += alpha M^{-1} p, r = s (KrylovUpdate with omega = 0
+      // leaves sh and t out), one cycle instead of two
+      Kokkos::parallel_for("liftoff::Multigrid::krylov_update", rows,
+                           KrylovUpdate{x, kph_, ksh_, kr_, ks_, kt_, krhat_, alpha, 0.0,
+                                        f.partial, f.partial2, ny});
+      res.cycles += 1;
+      norm = std::sqrt(sum_partial(f.partial));
+      res.history.push_back(norm);
+      check_residual(norm, res.initial_residual, iteration, "BiCGStab half step");
+      break;
+    }
     precondition(ks_, ksh_);
     Kokkos::parallel_for("liftoff::Multigrid::krylov_matvec", rows,
                          KrylovMatVec{f.A, ksh_, kt_, ks_, f.partial, f.partial2, nx, ny});

@@ -122,6 +122,7 @@ void ReynoldsSolver::setup(const Grid& grid, FlowFactor ff, BearingNumbers bn,
   A_.b = View2D("liftoff::Reynolds::b", nx_, ny_);
   direct_ready_ = false;
   solves_since_build_ = -1;
+  last_first_step_ = 0.0;
   if (opt_.linear_solver == LinearSolverKind::Direct) {
     direct_.setup(nx_, ny_);
     direct_ready_ = true;
@@ -150,7 +151,16 @@ void ReynoldsSolver::set_tolerance(double tolerance, bool quadratic_stop) {
 
 double ReynoldsSolver::forcing(int iteration, double r, double r_prev) const {
   const double tight = opt_.multigrid.tolerance;
-  if (opt_.forcing_max <= tight || iteration == 1 || !(r_prev > 0.0)) return tight;
+  if (opt_.forcing_max <= tight) return tight;
+  // The quadratic stop accepts a step of relative size d <= sqrt(tolerance) whose linear error,
+  // rho d, is <= tolerance too (set_tolerance): with d like the last solve's first step,
+  // tolerance / (2 d) leaves a factor 2 of room; sqrt(tolerance) always suffices for d <= sqrt.
+  if (iteration == 1 && quadratic_stop_) {
+    double eta = std::sqrt(opt_.tolerance);
+    if (last_first_step_ > 0.0) eta = std::fmax(eta, 0.5 * opt_.tolerance / last_first_step_);
+    return std::fmin(opt_.forcing_max, std::fmax(tight, eta));
+  }
+  if (iteration == 1 || !(r_prev > 0.0)) return tight;
   // Eisenstat-Walker choice 2, gamma = 0.9, alpha = 2; solve_impl has checked that r is finite
   const double q = r / r_prev;
   return std::fmin(opt_.forcing_max, std::fmax(tight, 0.9 * q * q));
@@ -423,6 +433,7 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
                                   : forcing(it, r, r_prev));
     Kokkos::deep_copy(dP, 0.0);
     const LinearSolveReport lr = linear_solve(st);
+    const double rho = lr.initial_residual > 0.0 ? lr.final_residual / lr.initial_residual : 0.0;
     st.linear_cycles += lr.cycles;
     st.linear_seconds += lr.seconds;
     st.iterations = it;
@@ -449,7 +460,9 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
         break;
       }
       small = alpha == 1.0 && (dmax <= opt_.tolerance * pmax ||
-                               (quadratic_stop_ && dmax * dmax <= opt_.tolerance * pmax * pmax));
+                               (quadratic_stop_ && dmax * dmax <= opt_.tolerance * pmax * pmax &&
+                                rho * dmax <= opt_.tolerance * pmax));
+      if (quadratic_stop_ && it == 1 && k == 0) last_first_step_ = pmax > 0.0 ? dmax / pmax : 0.0;
       if (small && quadratic_stop_) {  // converged: the take-off's steps skip the last residual
         rt = r;                         // (final_residual is then the one before the last step)
         accepted = true;

@@ -118,8 +118,13 @@ class ReynoldsSolver {
   void setup(const Grid& grid, FlowFactor ff, BearingNumbers bn, double reference_height_m,
              ReynoldsOptions opt = {});
 
-  /// The next linear solve rebuilds the multigrid's coarse levels (ReynoldsOptions::hierarchy_reuse).
-  void refresh_hierarchy() { solves_since_build_ = -1; }
+  /// The next linear solve rebuilds the multigrid's coarse levels (ReynoldsOptions::hierarchy_reuse),
+  /// and the next quadratic-stop solve forgets the last first-step size (set_tolerance): what a
+  /// solve does then depends on nothing before this call.
+  void refresh_hierarchy() {
+    solves_since_build_ = -1;
+    last_first_step_ = 0.0;
+  }
 
   /// Replaces the built-in linear solvers (options().linear_solver) by any function. It must
   /// solve the Stencil5 for the delta (x = 0 on entry) and return what it did.
@@ -153,9 +158,14 @@ class ReynoldsSolver {
   /// every time step. The squeeze factor sigma_t does not depend on the speed.
   void set_speed_scale(double scale);
   /// Changes the nonlinear convergence tolerance (options().tolerance) without a new set-up.
-  /// quadratic_stop (Newton only): also converged after a full step of relative size <=
+  /// quadratic_stop (Newton only): also converged after a full step of relative size d <=
   /// sqrt(tolerance), since Newton's next update would be about its square (the take-off's
-  /// time steps, well warm-started, then need one Newton iteration instead of two).
+  /// time steps, well warm-started, then need one Newton iteration instead of two). Such a
+  /// step's linear solve need not be tight either: its error is about rho d, rho the relative
+  /// residual it reached, so the stop also asks rho d <= tolerance, and the first linear step of
+  /// a solve is solved to eta = max(sqrt(tolerance), tolerance / (2 d_last)) (within
+  /// [multigrid.tolerance, forcing_max]), d_last the first step of the previous solve: the
+  /// looser the smaller the steps have been. refresh_hierarchy() forgets d_last.
   void set_tolerance(double tolerance, bool quadratic_stop = false);
   double speed_scale() const { return speed_scale_; }
 
@@ -211,6 +221,7 @@ class ReynoldsSolver {
   bool direct_ready_ = false;
   int solves_since_build_ = -1;  ///< linear solves on the current coarse levels (-1: none)
   int build_cycles_ = 0;         ///< cycles of the last solve that built them
+  double last_first_step_ = 0.0; ///< quadratic stop: relative size of the last first step (0: none)
   Multigrid mg_;
   LinearSolverFn linear_;
 };

@@ -100,6 +100,8 @@ nlohmann::json takeoff_json(const TakeoffRunResult& r, const Case& c) {
   j["mean_coupling_iterations"] = r.mean_coupling_iterations;
   j["jacobian_updates"] = r.jacobian_updates;
   j["reynolds_solves"] = r.reynolds_solves;
+  j["dynamic_reynolds_iterations"] = r.reynolds_iterations;
+  j["dynamic_linear_cycles"] = r.linear_cycles;
   j["snapshots"] = r.snapshots;
   j["resumed"] = r.resumed;
   j["grid"] = {c.numerics.grid.nx, c.numerics.grid.ny};

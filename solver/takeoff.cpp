@@ -704,6 +704,7 @@ void TakeoffRun::finish_events() {
   r.reynolds_solves += solves_;
   r.jacobian_updates = jac_updates_;
   r.reynolds_iterations = solver_.reynolds_iteration_count();
+  r.linear_cycles = solver_.linear_cycle_count();
   r.mean_coupling_iterations = steps_ > 0 ? static_cast<double>(iter_sum_) / steps_ : 0.0;
   r.snapshots = snaps_ ? static_cast<int>(snaps_->index().frames.size()) : 0;
   r.history = rows_;

@@ -87,6 +87,7 @@ struct TakeoffRunResult {
   double dynamic_end_time_s = 0.0; ///< end of the dynamic phase
   long steps = 0, rejected_steps = 0, reynolds_solves = 0, jacobian_updates = 0;
   long reynolds_iterations = 0;  ///< nonlinear iterations of the dynamic phase's Reynolds solves
+  long linear_cycles = 0;        ///< multigrid cycles of those iterations' linear solves
   double mean_coupling_iterations = 0.0;
   double wall_time_s = 0.0, dynamic_wall_time_s = 0.0;
   int snapshots = 0;

@@ -242,11 +242,52 @@ void model_peclet10_krylov_galerkin(bool check_cycle_growth) {
   if (check_cycle_growth) EXPECT_LE(most - fewest, 2);
 }
 
+/// BiCGStab stops at the half step once that meets the tolerance. On the model system (65^2,
+/// Reynolds default multigrid, zero guess) solved to tolerances from 0.3 down to 1e-10: each
+/// returned x has the residual the solve reports (recomputed here with Eigen) and meets the
+/// tolerance; tighter tolerances never take fewer cycles; and some of them end after an odd
+/// number of cycles (a half step: before, every BiCGStab solve took an even number).
+void krylov_stops_at_the_half_step() {
+  test::ModelProblem mp;
+  mp.nx = mp.ny = 65;
+  mp.peclet_max = 10.0;
+  Stencil5 A;
+  test::build_model_problem(mp, A);
+  Eigen::SparseMatrix<double> M;
+  Eigen::VectorXd rhs;
+  test::to_eigen(A, M, rhs);
+  auto true_residual = [&](const View2D& x) {
+    auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), x);
+    Eigen::VectorXd v(rhs.size());
+    for (int i = 0; i < mp.nx; ++i)
+      for (int j = 0; j < mp.ny; ++j) v(i * mp.ny + j) = hx(i, j);
+    return (rhs - M * v).norm();
+  };
+  MultigridOptions o = ReynoldsOptions::default_multigrid();
+  int odd = 0, previous = 0;
+  for (double tol = 0.3; tol >= 1e-10; tol /= 3.0) {
+    o.tolerance = tol;
+    Multigrid mg;
+    mg.setup(mp.nx, mp.ny, o);
+    View2D x("x", mp.nx, mp.ny);
+    const MultigridResult r = mg.solve(A, x);
+    ASSERT_TRUE(r.converged) << tol;
+    const double rt = true_residual(x) / r.initial_residual;
+    EXPECT_NEAR(rt, r.final_residual / r.initial_residual, 1e-3 * tol) << tol;
+    EXPECT_LE(rt, tol) << tol;
+    EXPECT_GE(r.cycles, previous) << tol;
+    previous = r.cycles;
+    odd += r.cycles % 2;
+  }
+  EXPECT_GE(odd, 2);
+}
+
 }  // namespace
 
+TEST(ReynoldsMultigrid, KrylovStopsAtTheHalfStep) { krylov_stops_at_the_half_step(); }
 TEST(ReynoldsMultigrid, ModelPeclet10KrylovGalerkin) { model_peclet10_krylov_galerkin(false); }
 // Known gap (README limitations, issue #3 note): on this model problem the cycle count grows
-// by 4 (8 / 12 / 12 / 10 cycles on 65^2 .. 513^2), not <= 2. The bound is kept as the issue
+// by 3 (8 / 11 / 11 / 10 cycles on 65^2 .. 513^2), not <= 2. The bound is kept as the issue
 // states it; run with --gtest_also_run_disabled_tests to see the measured counts. The issue's
 // own criterion, on the pico Reynolds systems, holds in PicoGridIndependent.
 TEST(ReynoldsMultigrid, DISABLED_ModelPeclet10CycleGrowth) { model_peclet10_krylov_galerkin(true); }

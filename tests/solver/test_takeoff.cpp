@@ -135,6 +135,46 @@ void hierarchy_reuse_keeps_the_history() {
   EXPECT_LE(df, 1e-9);
 }
 
+/// The time steps' Reynolds solves stop at dynamics.reynolds_tolerance (1e-6) with loose linear
+/// solves (ReynoldsSolver::set_tolerance: the first linear step to max(sqrt(tol), tol / 2 d_last),
+/// the quadratic stop asking rho d <= tol). Their history must agree with one solved to 1e-10
+/// (where the same rule solves every linear step far more tightly) to 1e-7: fly height and
+/// pitch relative, the air force relative to the preload. Measured: 4e-10, 2e-9, 7e-9. With the
+/// first linear step at forcing_max (0.1) and no rho d check the differences are 4e-7, 2e-6
+/// and 5e-6, and this test fails.
+void loose_linear_solves_keep_the_history() {
+  Case c = nutcracker(33);
+  c.dynamics.mode = Dynamics::Mode::Dynamic;
+  c.dynamics.start_time_s = 2e-6;
+  c.dynamics.end_time_s = 40e-6;
+  c.dynamics.adaptive = false;
+  c.dynamics.dt_s = 0.5e-6;
+  c.dynamics.checkpoint_every = 0;
+  c.dynamics.reynolds_tolerance = 1e-10;
+  const TakeoffRunResult ref = run_takeoff(c);
+  c.dynamics.reynolds_tolerance = 1e-6;
+  const TakeoffRunResult re = run_takeoff(c);
+  ASSERT_TRUE(ref.completed) << ref.message;
+  ASSERT_TRUE(re.completed) << re.message;
+  ASSERT_EQ(ref.history.size(), re.history.size());
+  ASSERT_GT(ref.history.size(), 50u);
+  double dh = 0.0, dp = 0.0, df = 0.0;
+  for (size_t k = 0; k < ref.history.size(); ++k) {
+    const HistoryRow &a = ref.history[k], &b = re.history[k];
+    dh = std::fmax(dh, std::fabs(a.te_fly_height_m - b.te_fly_height_m) / a.te_fly_height_m);
+    dp = std::fmax(dp, std::fabs(a.pitch_rad - b.pitch_rad) / std::fabs(a.pitch_rad));
+    df = std::fmax(df, std::fabs(a.air_force_N - b.air_force_N) / c.suspension.preload_N);
+  }
+  std::printf("reynolds tolerance 1e-6 against 1e-10: max relative differences fly height %.2e, pitch "
+              "%.2e, air force %.2e; %.2f against %.2f cycles per Newton iteration\n",
+              dh, dp, df, double(re.linear_cycles) / re.reynolds_iterations,
+              double(ref.linear_cycles) / ref.reynolds_iterations);
+  EXPECT_LE(dh, 1e-7);
+  EXPECT_LE(dp, 1e-7);
+  EXPECT_LE(df, 1e-7);
+  EXPECT_LT(re.linear_cycles, ref.linear_cycles);
+}
+
 void resume_equals_the_uninterrupted_run() {
   Case c = nutcracker(33);
   c.dynamics.mode = Dynamics::Mode::Dynamic;
@@ -291,6 +331,7 @@ void modal_suspension_equals_the_lumped_one() {
 
 TEST(Takeoff, ReleasedSliderSettlesToTheStaticAttitude) { released_slider_settles_to_the_static_attitude(); }
 TEST(Takeoff, ResumeEqualsTheUninterruptedRun) { resume_equals_the_uninterrupted_run(); }
+TEST(Takeoff, LooseLinearSolvesKeepTheHistory) { loose_linear_solves_keep_the_history(); }
 TEST(Takeoff, HierarchyReuseKeepsTheHistory) { hierarchy_reuse_keeps_the_history(); }
 TEST(Takeoff, ThePapersSequenceAndTheFrictionTrend) { the_papers_sequence_and_the_friction_trend(); }
 TEST(Takeoff, HybridAndDynamicAgree) { hybrid_and_dynamic_agree(); }
