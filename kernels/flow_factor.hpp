@@ -16,23 +16,28 @@ namespace liftoff {
 enum class FlowFactorKind : int {
   Continuum = 0,   ///< Q̂ = 1
   Polynomial = 1,  ///< Q̂ = 1 + c1 K + c2 K^2 (first order, second order, user polynomial)
-  FukuiKaneko = 2  ///< Q̂ = 6 Q_P(D)/D, Q_P from a cubic Hermite table in ln D
+  FukuiKaneko = 2  ///< Q̂ = 6 Q_P(D)/D from a cubic Hermite table indexed by the bits of D
 };
 
 /// Flow-factor model, copied by value into kernels. TV is the table View type (device
 /// TableView, or a host View for host evaluation).
 ///
-/// Fukui–Kaneko table: nodes s_k = s0 + k ds (s = ln D), k = 0..n-1, sampling
-/// R(s) = Q_P(D) - D/6 and dR/ds (R is smooth and bounded in both limits, which keeps the cubic
-/// Hermite interpolation accurate to ~1e-9). The Hermite cubic of interval k is stored as its
-/// power-basis coefficients in u = (s - s_k)/ds, coef(4k + m) for u^m, m = 0..3, so that an
-/// evaluation is two Horner sums on one 32-byte record. Outside the table:
-///  - D < D_min = exp(s0): R continues linearly in s with the end slope. This is the
+/// Fukui–Kaneko table, read without a logarithm: each octave [2^e, 2^(e+1)) of D,
+/// e = e_lo .. e_lo + n_oct - 1, is split into K = 2^log2_per_octave equal intervals
+/// [2^e (1 + k/K), 2^e (1 + (k+1)/K)), so that the interval and the local coordinate u in
+/// [0, 1) are bit fields of D (exponent, top log2 K mantissa bits, the rest). On each interval
+/// R = Q_P - D/6 (smooth and bounded in both limits) is a cubic Hermite piece in u (values
+/// and slopes of the exact formula at both ends), stored as power-basis coefficients
+/// coef(4 m + i) of u^i: one 32-byte record per evaluation. With D = 2^e (K + k + u)/K,
+/// dR/dD = (K + k + u) (dR/du) / D, so Q̂ = 6 R/D + 1 and g = 6 dQ_P/dD = 6 dR/dD + 1 take one
+/// division. K = 32: relative width 1/32 per interval (like 0.016 - 0.031 in ln D),
+/// interpolation error below 1e-9. Outside the table:
+///  - D < D_lo = 2^e_lo: R continues linearly in s = ln D with the end slope. This is the
 ///    free-molecular (Knudsen) asymptote of the exact formula, Q_P ~ -ln(D)/sqrt(pi) + const,
-///    so Q_P and Q̂ stay finite for D > 0, grow monotonically as D -> 0, and are C1 at D_min.
+///    so Q_P and Q̂ stay finite for D > 0, grow monotonically as D -> 0, and are C1 at D_lo.
 ///    D is clamped at 1e-300 so zeta <= 0 still returns a finite number.
-///  - D > D_max: R = A + B/D with A, B matching value and slope at D_max (the continuum
-///    asymptote Q_P = D/6 + A + B/D, so Q̂ -> 1 as D -> infinity).
+///  - D >= D_hi = 2^(e_lo + n_oct): R = A + B/D with A, B matching value and slope at D_hi
+///    (the continuum asymptote Q_P = D/6 + A + B/D, so Q̂ -> 1 as D -> infinity).
 template <class TV>
 struct FlowFactorModel {
   int kind = static_cast<int>(FlowFactorKind::Continuum);
@@ -40,45 +45,55 @@ struct FlowFactorModel {
   double c1 = 0.0, c2 = 0.0;
   double D0 = 0.0;
   // table
-  TV coef;  ///< 4 (n - 1) power-basis coefficients (see above)
-  double s0 = 0.0, inv_ds = 1.0, ds = 1.0;
-  int n = 0;
-  double lo_R = 0.0, lo_dR = 0.0;  ///< R and dR/ds at s0 (the linear continuation below)
-  double hi_A = 0.0, hi_B = 0.0;   ///< R = hi_A + hi_B / D above the table
+  TV coef;  ///< 4 n_oct K power-basis coefficients of R(u) (see above)
+  int biased_e_lo = 0;   ///< biased IEEE exponent of D_lo = 2^e_lo (1023 + e_lo)
+  int n_oct = 0;         ///< octaves in the table
+  int log2_per_octave = 6;
+  int mant_shift = 46;        ///< 52 - log2_per_octave: the mantissa bits below the interval index
+  double u_scale = 0.0;       ///< 2^-mant_shift
+  double s_lo = 0.0;     ///< ln D_lo
+  double D_hi = 0.0;     ///< upper end
+  double lo_R = 0.0, lo_dR = 0.0;  ///< R and dR/ds at D_lo (the linear continuation below)
+  double hi_A = 0.0, hi_B = 0.0;   ///< R = hi_A + hi_B / D at and above D_hi
 
-  /// R(ln D) and dR/ds at D > 0 (clamped at 1e-300); inv_D = 1 / D (clamped).
-  KOKKOS_INLINE_FUNCTION void fk_remainder(double D, double& r, double& drds, double& inv_D) const {
+  /// Fukui–Kaneko Q̂ and g = 6 dQ_P/dD at D > 0 (clamped at 1e-300).
+  KOKKOS_FORCEINLINE_FUNCTION void fk_evaluate(double D, double& qhat, double& g) const {
     D = kmath::fmax(D, 1e-300);
-    inv_D = 1.0 / D;
-    const double s = kmath::log(D);
-    const double t = (s - s0) * inv_ds;
-    if (t <= 0.0) {
-      drds = lo_dR;
-      r = lo_R + lo_dR * (s - s0);
-    } else if (t >= static_cast<double>(n - 1)) {
-      r = hi_A + hi_B * inv_D;
-      drds = -hi_B * inv_D;
-    } else {
-      int k = static_cast<int>(t);  // t > 0: truncation is the floor
-      if (k > n - 2) k = n - 2;
-      const double u = t - static_cast<double>(k);
-      const int b = 4 * k;
+    const double inv_D = 1.0 / D;
+    const std::uint64_t bits = double_bits(D);
+    const int oct = static_cast<int>(bits >> 52) - biased_e_lo;  // D > 0: no sign bit
+    double r, dRdD;
+    if (oct >= 0 && oct < n_oct) {
+      const std::uint64_t mant = bits & ((std::uint64_t(1) << 52) - 1);
+      const int k = static_cast<int>(mant >> mant_shift);
+      const double u = static_cast<double>(static_cast<std::int64_t>(
+                           mant & ((std::uint64_t(1) << mant_shift) - 1))) * u_scale;
+      const int b = 4 * ((oct << log2_per_octave) + k);
       const double a0 = coef(b), a1 = coef(b + 1), a2 = coef(b + 2), a3 = coef(b + 3);
       r = a0 + u * (a1 + u * (a2 + u * a3));
-      drds = (a1 + u * (2.0 * a2 + u * (3.0 * a3))) * inv_ds;
+      dRdD = (a1 + u * (2.0 * a2 + u * (3.0 * a3))) *
+             (static_cast<double>((1 << log2_per_octave) + k) + u) * inv_D;
+    } else if (oct < 0) {
+      r = lo_R + lo_dR * (kmath::log(D) - s_lo);
+      dRdD = lo_dR * inv_D;
+    } else {
+      r = hi_A + hi_B * inv_D;
+      dRdD = -hi_B * inv_D * inv_D;
     }
+    qhat = 6.0 * r * inv_D + 1.0;
+    g = 6.0 * dRdD + 1.0;
   }
 
   /// Q_P(D) and dQ_P/dD from the table (D > 0).
   KOKKOS_INLINE_FUNCTION void fk_poiseuille(double D, double& qp, double& dqp_dD) const {
-    double r, drds, inv_D;
-    fk_remainder(D, r, drds, inv_D);
-    qp = r + kmath::fmax(D, 1e-300) / 6.0;
-    dqp_dD = drds * inv_D + 1.0 / 6.0;
+    double qh, g;
+    fk_evaluate(D, qh, g);
+    qp = kmath::fmax(D, 1e-300) * qh / 6.0;
+    dqp_dD = g / 6.0;
   }
 
   /// Q̂(zeta) and g = d(Q̂ zeta)/d zeta for zeta = P H.
-  KOKKOS_INLINE_FUNCTION void evaluate(double zeta, double& qhat, double& g) const {
+  KOKKOS_FORCEINLINE_FUNCTION void evaluate(double zeta, double& qhat, double& g) const {
     if (kind == static_cast<int>(FlowFactorKind::Continuum)) {
       qhat = 1.0;
       g = 1.0;
@@ -88,12 +103,8 @@ struct FlowFactorModel {
       qhat = 1.0 + c1 * K + c2 * K * K;
       g = 1.0 - c2 * K * K;  // d/dz (z + c1 kappa + c2 kappa^2 / z)
     } else {
-      // Q̂ = 6 Q_P / D = 6 R / D + 1 and g = 6 dQ_P/dD = 6 (dR/ds) / D + 1: one division
-      const double z = kmath::fmax(zeta, 1e-300);
-      double r, drds, inv_D;
-      fk_remainder(D0 * z, r, drds, inv_D);
-      qhat = 6.0 * r * inv_D + 1.0;
-      g = 6.0 * drds * inv_D + 1.0;
+      // Q̂(zeta) = Q̂_FK(D0 zeta); d(Q̂ zeta)/d zeta = d(Q̂ D)/dD = 6 dQ_P/dD
+      fk_evaluate(D0 * kmath::fmax(zeta, 1e-300), qhat, g);
     }
   }
 

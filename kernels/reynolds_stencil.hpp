@@ -21,7 +21,7 @@ namespace liftoff {
 enum ReynoldsSchemeCode : int { kUpwind = 0, kHybrid = 1, kPowerLaw = 2, kCentral = 3, kExponential = 4 };
 
 /// Patankar scheme function A(Pe) (Pe >= 0) and B(Pe) = d(D A(|F|/D))/dD = A - Pe A'(Pe).
-KOKKOS_INLINE_FUNCTION void scheme_function(int scheme, double pe, double& A, double& B) {
+KOKKOS_FORCEINLINE_FUNCTION void scheme_function(int scheme, double pe, double& A, double& B) {
   switch (scheme) {
     case kUpwind:
       A = 1.0;
@@ -69,7 +69,7 @@ KOKKOS_INLINE_FUNCTION void scheme_function(int scheme, double pe, double& A, do
 /// spacing, Gamma_f = P_f ((1 - w_hi) Q̂(P_f H_lo) H_lo^3 + w_hi Q̂(P_f H_hi) H_hi^3), whose
 /// weight w_hi = (H_f - H_lo) / (H_hi - H_lo) makes the weighted spacing the face mean H_f. The
 /// Couette part (F = lam H_f len) uses the mean spacing either way.
-KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
+KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
                                                double PL, double PR, double Hf, double lam,
                                                double len, double geo, double& J, double& dJdL,
                                                double& dJdR, bool extremes = false,

@@ -3,8 +3,11 @@
 // math functions kernels may call. No other file in kernels/ may test a backend macro.
 #include <Kokkos_Core.hpp>
 
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 namespace liftoff {
 
@@ -64,6 +67,29 @@ void for_nodes(const std::string& label, int nx, int ny, const F& f) {
     Kokkos::parallel_for(label, MDPolicy2D({0, 0}, {nx, ny}), f);
 }
 
+/// One work item per i folding f(i, j, v) for j = 0 .. ny - 1 into v (see reduce_nodes).
+template <class F, class T>
+struct NodeRowsReduce {
+  F f;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, T& v) const {
+    for (int j = 0; j < ny; ++j) f(i, j, v);
+  }
+};
+
+/// parallel_reduce of f(i, j, v) over an nx x ny range into result (a reducer such as
+/// Kokkos::Max<T>(x), or a T& to sum into), laid out like for_nodes: one work item per i on
+/// host backends, an MDRange on devices. For order-independent reductions only (max, min,
+/// integer counts): a floating-point sum would depend on the layout.
+template <class T, class F, class Result>
+void reduce_nodes(const std::string& label, int nx, int ny, const F& f, Result&& result) {
+  if constexpr (kHostMemory)
+    Kokkos::parallel_reduce(label, RangePolicy(0, nx), NodeRowsReduce<F, T>{f, ny},
+                            std::forward<Result>(result));
+  else
+    Kokkos::parallel_reduce(label, MDPolicy2D({0, 0}, {nx, ny}), f, std::forward<Result>(result));
+}
+
 // Kokkos 3.4 keeps its math functions in Kokkos::Experimental; 3.7+ in Kokkos::.
 namespace kmath {
 #if KOKKOS_VERSION >= 30700
@@ -83,6 +109,13 @@ KOKKOS_INLINE_FUNCTION bool isfinite(double x) { return km::isfinite(x); }
 KOKKOS_INLINE_FUNCTION double fmin(double a, double b) { return a < b ? a : b; }
 KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
 }  // namespace kmath
+
+/// The IEEE-754 bits of x (a bit cast: memcpy is valid in host and device code).
+KOKKOS_INLINE_FUNCTION std::uint64_t double_bits(double x) {
+  std::uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return u;
+}
 
 /// RAII profiling region (Kokkos 3.4 has no ScopedRegion).
 class ProfileRegion {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "solver/error.hpp"
 
@@ -161,48 +162,63 @@ FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, 
     m.kind = static_cast<int>(FlowFactorKind::Continuum);  // lambda -> 0 is the continuum
   }
   if (m.kind == static_cast<int>(FlowFactorKind::FukuiKaneko)) {
-    LIFTOFF_REQUIRE(spec.D_min > 0.0 && spec.D_max > 10.0 * spec.D_min && spec.ds > 0.0,
+    LIFTOFF_REQUIRE(spec.D_min > 0.0 && spec.D_max > 10.0 * spec.D_min && spec.log2_per_octave >= 1 &&
+                        spec.log2_per_octave <= 12,
                     "flow factor: bad table spec");
     m.D0 = 0.5 * kSqrtPi / kappa;
-    const double s0 = std::log(spec.D_min), s1 = std::log(spec.D_max);
-    const int n = static_cast<int>(std::ceil((s1 - s0) / spec.ds)) + 1;
-    const double ds = (s1 - s0) / (n - 1);
-    Kokkos::View<double*, HostSpace> hR("liftoff::FlowFactor::R_host", n),
-        hdR("liftoff::FlowFactor::dR_host", n);
+    // whole octaves covering [D_min, D_max]
+    const int e_lo = static_cast<int>(std::floor(std::log2(spec.D_min)));
+    const int e_hi = static_cast<int>(std::ceil(std::log2(spec.D_max)));
+    const int L = spec.log2_per_octave, K = 1 << L;
+    m.biased_e_lo = 1023 + e_lo;
+    m.n_oct = e_hi - e_lo;
+    m.log2_per_octave = L;
+    m.mant_shift = 52 - L;
+    m.u_scale = std::ldexp(1.0, -(52 - L));
+    const int intervals = m.n_oct * K;
+    // R(s) = Q_P(e^s) - e^s / 6 and dR/ds (4th-order central difference, h = 1e-3: ~1e-14)
     auto Rof = [](double s) {
       const double D = std::exp(s);
       return fk_poiseuille_exact(D) - D / 6.0;
     };
-    ff.table_s.resize(n);
-    const double h = 1e-3;  // 4th-order central difference: error ~ h^4 R^(5)/30 ~ 1e-14
-    for (int k = 0; k < n; ++k) {
-      const double s = s0 + k * ds;
-      ff.table_s[k] = s;
-      hR(k) = Rof(s);
-      hdR(k) = (8.0 * (Rof(s + h) - Rof(s - h)) - (Rof(s + 2 * h) - Rof(s - 2 * h))) / (12.0 * h);
+    auto dRof = [&](double s) {
+      const double h = 1e-3;
+      return (8.0 * (Rof(s + h) - Rof(s - h)) - (Rof(s + 2 * h) - Rof(s - 2 * h))) / (12.0 * h);
+    };
+    // node n = oct K + k at D_n = 2^(e_lo + oct) (1 + k / K)
+    std::vector<double> Rn(intervals + 1), dRn(intervals + 1);  // R and dR/dD
+    ff.table_s.resize(intervals + 1);
+    for (int n = 0; n <= intervals; ++n) {
+      const double D = std::ldexp(1.0 + static_cast<double>(n % K) / K, e_lo + n / K);
+      const double sn = std::log(D);
+      const double R = Rof(sn), dR = dRof(sn);
+      ff.table_s[n] = sn;
+      Rn[n] = R;
+      dRn[n] = dR / D;
+      if (n == 0) {
+        m.s_lo = sn;
+        m.lo_R = R;
+        m.lo_dR = dR;
+      }
+      if (n == intervals) {
+        m.D_hi = D;
+        m.hi_B = -D * dR;
+        m.hi_A = R - m.hi_B / D;
+      }
     }
-    m.s0 = s0;
-    m.ds = ds;
-    m.inv_ds = 1.0 / ds;
-    m.n = n;
-    const double Dmax = std::exp(s0 + (n - 1) * ds);
-    m.hi_B = -Dmax * hdR(n - 1);
-    m.hi_A = hR(n - 1) - m.hi_B / Dmax;
-    // Power-basis coefficients of each interval's cubic Hermite piece in u = (s - s_k)/ds:
-    // with slopes m_k = ds dR/ds, r(u) = R_k + m_k u + (3 dR - 2 m_k - m_k1) u^2
-    // + (m_k + m_k1 - 2 dR) u^3, dR = R_k1 - R_k.
-    Kokkos::View<double*, HostSpace> hcoef("liftoff::FlowFactor::coef_host", 4 * (n - 1));
-    for (int k = 0; k + 1 < n; ++k) {
-      const double y0 = hR(k), y1 = hR(k + 1), m0 = hdR(k) * ds, m1 = hdR(k + 1) * ds;
+    // Each interval's cubic Hermite piece in u, slopes m = w dR/dD with the interval's own
+    // width w = 2^e / K: r(u) = R0 + m0 u + (3 dR - 2 m0 - m1) u^2 + (m0 + m1 - 2 dR) u^3.
+    Kokkos::View<double*, HostSpace> hcoef("liftoff::FlowFactor::coef_host", 4 * intervals);
+    for (int n = 0; n < intervals; ++n) {
+      const double w = std::ldexp(1.0 / K, e_lo + n / K);
+      const double y0 = Rn[n], y1 = Rn[n + 1], m0 = dRn[n] * w, m1 = dRn[n + 1] * w;
       const double dy = y1 - y0;
-      hcoef(4 * k) = y0;
-      hcoef(4 * k + 1) = m0;
-      hcoef(4 * k + 2) = 3.0 * dy - 2.0 * m0 - m1;
-      hcoef(4 * k + 3) = m0 + m1 - 2.0 * dy;
+      hcoef(4 * n) = y0;
+      hcoef(4 * n + 1) = m0;
+      hcoef(4 * n + 2) = 3.0 * dy - 2.0 * m0 - m1;
+      hcoef(4 * n + 3) = m0 + m1 - 2.0 * dy;
     }
-    m.lo_R = hR(0);
-    m.lo_dR = hdR(0);
-    View1D dcoef("liftoff::FlowFactor::coef", 4 * (n - 1));
+    View1D dcoef("liftoff::FlowFactor::coef", 4 * intervals);
     Kokkos::deep_copy(dcoef, hcoef);
     m.coef = hcoef;
     ff.device.coef = dcoef;
@@ -213,10 +229,13 @@ FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, 
   ff.device.c1 = m.c1;
   ff.device.c2 = m.c2;
   ff.device.D0 = m.D0;
-  ff.device.s0 = m.s0;
-  ff.device.ds = m.ds;
-  ff.device.inv_ds = m.inv_ds;
-  ff.device.n = m.n;
+  ff.device.biased_e_lo = m.biased_e_lo;
+  ff.device.n_oct = m.n_oct;
+  ff.device.log2_per_octave = m.log2_per_octave;
+  ff.device.mant_shift = m.mant_shift;
+  ff.device.u_scale = m.u_scale;
+  ff.device.s_lo = m.s_lo;
+  ff.device.D_hi = m.D_hi;
   ff.device.lo_R = m.lo_R;
   ff.device.lo_dR = m.lo_dR;
   ff.device.hi_A = m.hi_A;

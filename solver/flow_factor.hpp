@@ -26,9 +26,9 @@ double fk_poiseuille_exact(double D);
 constexpr double kFkBlendLow = 1.5, kFkBlendHigh = 4.0;
 
 struct FlowFactorTableSpec {
-  double D_min = 1e-5;   ///< table start; below it the Knudsen log asymptote (see kernels/)
-  double D_max = 1e4;    ///< table end; above it Q_P = D/6 + A + B/D
-  double ds = 0.025;     ///< node spacing in ln D
+  double D_min = 1e-5;   ///< the table starts at the power of 2 at or below; below it the Knudsen log asymptote (see kernels/)
+  double D_max = 1e4;    ///< the table ends at the power of 2 at or above; above it Q_P = D/6 + A + B/D
+  int log2_per_octave = 6;  ///< 2^this equal intervals per octave of D (64: relative width 1/64)
 };
 
 /// A flow-factor model with its tables (device and host copies of the same data).
@@ -36,7 +36,7 @@ struct FlowFactor {
   SlipModel slip = SlipModel::Continuum;
   FlowFactorDevice device;  ///< pass by value into kernels
   FlowFactorHost host;      ///< same model, host memory (host-side evaluation)
-  /// Node positions s_k = ln D_k of the FK table (empty for other models).
+  /// Node positions s_k = ln D_k of the FK table (empty for other models; not equally spaced).
   std::vector<double> table_s;
 };
 

@@ -653,7 +653,7 @@ void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D 
                            0.5 * c.grid.width_m};
   f.nx = nx;
   f.ny = ny;
-  Kokkos::parallel_for("liftoff::Spacing::compute", MDPolicy2D({0, 0}, {nx + 1, ny + 1}), f);
+  for_nodes("liftoff::Spacing::compute", nx + 1, ny + 1, f);
 }
 
 std::vector<RecessLevel> recess_levels(const Clearance& c) { return c.levels; }

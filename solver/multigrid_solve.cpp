@@ -241,11 +241,13 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
   const double target = options_.tolerance * res.initial_residual;
   double norm = res.initial_residual;
   bool restart = true;
+  bool r_fresh = true;  // f.r still holds b - A x from the initial residual (no cycle since)
   double rho = 1.0, alpha = 1.0, omega = 1.0;
   int iteration = 0;
   while (norm > target && res.cycles + 2 <= options_.max_cycles) {
     if (restart) {  // r = rhat = b - A x, p = v = 0
-      residual(0);
+      if (!r_fresh) residual(0);
+      r_fresh = false;
       Kokkos::deep_copy(kr_, f.r);
       Kokkos::deep_copy(krhat_, f.r);
       Kokkos::deep_copy(kp_, 0.0);

@@ -23,8 +23,6 @@ int scheme_code(DiffScheme s) {
   return kPowerLaw;
 }
 
-MDPolicy2D policy(int nx, int ny) { return MDPolicy2D({0, 0}, {nx, ny}); }
-
 }  // namespace
 
 void ReynoldsSolver::setup(const Grid& grid, const Case& c, const OperatingPoint& op,
@@ -137,9 +135,9 @@ void ReynoldsSolver::set_speed_scale(double scale) {
   if (scale == speed_scale_) return;
   speed_scale_ = scale;
   bn_.lambda_centre = scale * lambda_centre_ref_;
-  Kokkos::parallel_for("liftoff::Reynolds::scale_lambda_x", policy(nx_ + 1, ny_),
+  for_nodes("liftoff::Reynolds::scale_lambda_x", nx_ + 1, ny_,
                        ReynoldsScaleField{bn_.lambda_xface, lam_x_ref_, scale});
-  Kokkos::parallel_for("liftoff::Reynolds::scale_lambda_y", policy(nx_, ny_ + 1),
+  for_nodes("liftoff::Reynolds::scale_lambda_y", nx_, ny_ + 1,
                        ReynoldsScaleField{bn_.lambda_yface, lam_y_ref_, scale});
 }
 
@@ -235,7 +233,7 @@ void ReynoldsSolver::check_spacing(ConstView2D h_cv, ConstView2D h_xface,
   for (int f = 0; f < 3; ++f) {
     const int ex = static_cast<int>(fields[f].extent(0)), ey = static_cast<int>(fields[f].extent(1));
     int bad = 0;
-    Kokkos::parallel_reduce("liftoff::Reynolds::check_spacing", policy(ex, ey), ReynoldsBadCount{fields[f]}, bad);
+    reduce_nodes<int>("liftoff::Reynolds::check_spacing", ex, ey, ReynoldsBadCount{fields[f]}, bad);
     if (bad == 0) continue;
     auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), fields[f]);
     for (int j = 0; j < ey; ++j)
@@ -389,7 +387,7 @@ SolveStats ReynoldsSolver::solve_transient(ConstView2D h_cv, ConstView2D h_xface
   }
   s.k1 = sig * c1 / hist.dt_s;
   s.k2 = sig * c2 / hist.dt_s;
-  Kokkos::parallel_for("liftoff::Reynolds::squeeze_history", policy(nx_, ny_), s);
+  for_nodes("liftoff::Reynolds::squeeze_history", nx_, ny_, s);
   return solve_impl(h_cv, h_xface, h_yface, sig * c0 / hist.dt_s, false, P);
 }
 
@@ -402,12 +400,10 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
   check_spacing(h_cv, h_xface, h_yface);
   {
     int bad = 0;
-    Kokkos::parallel_reduce("liftoff::Reynolds::check_pressure", policy(nx_, ny_),
-                            ReynoldsBadCount{P}, bad);
+    reduce_nodes<int>("liftoff::Reynolds::check_pressure", nx_, ny_, ReynoldsBadCount{P}, bad);
     if (bad > 0) fail_at_bad_node(P, 0, "non-positive or non-finite initial pressure");
   }
   const Assembly asm_kernels = make_assembly(h_cv, h_xface, h_yface, sq0);
-  const MDPolicy2D pol = policy(nx_, ny_);
   const View2D dP = dP_, Pt = Ptrial_;
 
   auto residual_at = [&](ConstView2D Pv, bool assemble) {
@@ -438,22 +434,22 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     st.linear_seconds += lr.seconds;
     st.iterations = it;
     double alpha = 1.0;
-    Kokkos::parallel_reduce("liftoff::Reynolds::positivity_step", pol,
-                            ReynoldsPositivityStep{P, dP, 1.0 - opt_.max_pressure_drop},
-                            Kokkos::Min<double>(alpha));
+    reduce_nodes<double>("liftoff::Reynolds::positivity_step", nx_, ny_,
+                         ReynoldsPositivityStep{P, dP, 1.0 - opt_.max_pressure_drop},
+                         Kokkos::Min<double>(alpha));
     if (alpha < 0.0) fail_at_bad_node(dP, it, "linear solve returned a non-finite update");
     alpha = std::fmin(alpha, 1.0);
     double pmax = 0.0;
-    Kokkos::parallel_reduce("liftoff::Reynolds::pmax", pol, ReynoldsResidualMax{P},
-                            Kokkos::Max<double>(pmax));
+    reduce_nodes<double>("liftoff::Reynolds::pmax", nx_, ny_, ReynoldsResidualMax{P},
+                         Kokkos::Max<double>(pmax));
     // backtracking line search on the residual 2-norm (Armijo on 1/2 |R|^2, for which the
     // Newton step is a descent direction; the norm is summed deterministically)
     double rt = 0.0, dmax = 0.0;
     bool accepted = false, small = false;
     for (int k = 0; k <= opt_.max_backtracks; ++k) {
       dmax = 0.0;
-      Kokkos::parallel_reduce("liftoff::Reynolds::update", pol, ReynoldsUpdate{P, dP, Pt, alpha},
-                              Kokkos::Max<double>(dmax));
+      reduce_nodes<double>("liftoff::Reynolds::update", nx_, ny_, ReynoldsUpdate{P, dP, Pt, alpha},
+                           Kokkos::Max<double>(dmax));
       if (single_step) {  // the linearised response: the (positivity-limited) step as it is,
         small = accepted = true;  // taken as converged like a quadratic stop (rt: the residual
         rt = r;                   // before the step)
@@ -489,7 +485,7 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     st.update_history.push_back(dmax / pmax);
     {
       int bad = 0;
-      Kokkos::parallel_reduce("liftoff::Reynolds::check_pressure", pol, ReynoldsBadCount{P}, bad);
+      reduce_nodes<int>("liftoff::Reynolds::check_pressure", nx_, ny_, ReynoldsBadCount{P}, bad);
       if (bad > 0) fail_at_bad_node(P, it, "non-positive or non-finite pressure");
     }
     if (small) {

@@ -422,8 +422,8 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
   solver_.set_disk_rpm(rpm1);
   // warm start: the pressure extrapolated linearly from levels n-1 and n
   if (have_prev_level_) {
-    Kokkos::parallel_for("liftoff::takeoff::extrapolate_pressure", MDPolicy2D({0, 0}, {nx_, ny_}),
-                         ReynoldsExtrapolate{P_guess_, P_n_, P_nm1_, dt / dt_prev_});
+    for_nodes("liftoff::takeoff::extrapolate_pressure", nx_, ny_,
+              ReynoldsExtrapolate{P_guess_, P_n_, P_nm1_, dt / dt_prev_});
     solver_.set_pressure(P_guess_);
   } else {
     solver_.set_pressure(P_n_);

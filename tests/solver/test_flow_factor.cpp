@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "solver/flow_factor.hpp"
@@ -56,6 +57,8 @@ void table_matches_exact_between_nodes() {
         worst_D = D;
       }
     }
+  std::printf("FK table: %zu nodes, worst relative error of Q_P between nodes %.2e at D = %.3g\n",
+              s.size(), worst, worst_D);
   EXPECT_LT(worst, 1e-6) << "worst relative error at D = " << worst_D;
   // the table's derivative is that of the exact function too (what the Newton Jacobian uses)
   for (double D : {0.003, 0.07, 0.9, 1.1, 2.0, 3.0, 30.0, 3000.0}) {
