@@ -124,7 +124,7 @@ class Multigrid {
   void correct(int l);
   void prolong(int l, double scale, bool overwrite);
   // solve (multigrid_solve.cpp)
-  double residual(int l);  ///< r = b - A x on level l; returns the 2-norm
+  double residual(int l, bool norm = true);  ///< r = b - A x on level l; returns the 2-norm (0 without norm)
   void cycle(int l, MultigridOptions::Cycle type);
   void check_residual(double norm, double initial, int cycle_index, const char* where);
   [[noreturn]] void fail_non_finite(int cycle_index, const char* where);

@@ -33,7 +33,7 @@ double Multigrid::host_sum(const View1D& partial, const HostView1D& host, int n)
   return s;
 }
 
-double Multigrid::residual(int l) {
+double Multigrid::residual(int l, bool norm) {
   Level& lev = levels_[l];
   const RangePolicy rows(0, lev.nx);
   if (l == 0)
@@ -42,7 +42,7 @@ double Multigrid::residual(int l) {
   else
     Kokkos::parallel_for("liftoff::Multigrid::residual", rows,
                          ResidualRows<true>{lev.A, lev.x, lev.r, lev.partial, lev.nx, lev.ny});
-  return std::sqrt(host_sum(lev.partial, lev.host_partial, lev.nx));
+  return norm ? std::sqrt(host_sum(lev.partial, lev.host_partial, lev.nx)) : 0.0;
 }
 
 void Multigrid::fail_non_finite(int cycle_index, const char* where) {
@@ -88,7 +88,7 @@ void Multigrid::cycle(int l, MultigridOptions::Cycle type) {
     return;
   }
   relax(l, options_.pre_sweeps);
-  residual(l);
+  residual(l, false);  // the cycle needs r, not its norm
   restrict_residual(l);
   switch (type) {
     case MultigridOptions::Cycle::V:
@@ -246,7 +246,7 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
   int iteration = 0;
   while (norm > target && res.cycles + 2 <= options_.max_cycles) {
     if (restart) {  // r = rhat = b - A x, p = v = 0
-      if (!r_fresh) residual(0);
+      if (!r_fresh) residual(0, false);
       r_fresh = false;
       Kokkos::deep_copy(kr_, f.r);
       Kokkos::deep_copy(krhat_, f.r);
