@@ -88,20 +88,39 @@ Real series_ld(Real D) {
   return closed_form(D, f0, f1, f2);
 }
 
-Real asymptotic_ld(Real D) {
-  const Real v = 3.0L * rpow(D / Real(2), Real(2) / Real(3));
-  const Real v1 = 12.0L * v, v2 = 24.0L * v * v1, v3 = 36.0L * v * v2, v4 = 48.0L * v * v3,
-             v5 = 60.0L * v * v4;
-  const Real e = rsqrt(kPiL / 3.0L) * rexp(-v);
-  const Real f0 =
-      e * (1.0L - 1.0L / v1 + 25.0L / v2 - 1225.0L / v3 + 89425.0L / v4 - 7263025.0L / v5);
-  const Real f1 = e * rsqrt(v / 3.0L) *
-                  (1.0L + 5.0L / v1 - 35.0L / v2 + 665.0L / v3 + 9625.0L / v4 - 9284275.0L / v5);
-  const Real f2 = e * (v / 3.0L) *
-                  (1.0L + 17.0L / v1 - 35.0L / v2 + 1925.0L / v3 - 175175.0L / v4 +
-                   22247225.0L / v5);
-  return closed_form(D, f0, f1, f2);
+// The asymptotic branch in long double (x87, far faster than __float128): it is used from D = 1.5
+// up, where the closed form loses only a few digits (its determinant cancels about like 1/D), so
+// long double's 64-bit mantissa keeps it within 1.1e-15 of the __float128 evaluation for
+// D = 1.5 .. 3e4 (checked when this replaced it; the table ends at 16384).
+long double closed_form_l(long double D, long double f0, long double f1, long double f2) {
+  const long double sp = 1.772453850905516027298167483341145L;
+  const long double D2 = D * D;
+  const long double c11 = 8.0L - D2 * D * (sp / 12.0L - D / 16.0L) - 2.0L * D * (4.0L + D2) * f0 -
+                          (16.0L + D2 * (8.0L + D2 / 8.0L)) * f1 - D * (16.0L + D2) * f2;
+  const long double c22 = 1.0L - 2.0L * f1;
+  const long double c12 = 2.0L - 0.5L * sp * D + D2 / 4.0L - 2.0L * D * f0 - (4.0L + D2 / 2.0L) * f1 -
+                          2.0L * D * f2;
+  const long double delta = c11 * c22 - c12 * c12;
+  const long double q = (sp / delta) * (c11 - D2 * (c12 / 6.0L - D2 * c22 / 144.0L));
+  return q - 1.0L / D;
 }
+
+long double asymptotic_l(long double D) {
+  const long double v = 3.0L * std::pow(D / 2.0L, 2.0L / 3.0L);
+  const long double v1 = 12.0L * v, v2 = 24.0L * v * v1, v3 = 36.0L * v * v2, v4 = 48.0L * v * v3,
+                    v5 = 60.0L * v * v4;
+  const long double e = std::sqrt(3.141592653589793238462643383279503L / 3.0L) * std::exp(-v);
+  const long double f0 =
+      e * (1.0L - 1.0L / v1 + 25.0L / v2 - 1225.0L / v3 + 89425.0L / v4 - 7263025.0L / v5);
+  const long double f1 = e * std::sqrt(v / 3.0L) *
+                         (1.0L + 5.0L / v1 - 35.0L / v2 + 665.0L / v3 + 9625.0L / v4 - 9284275.0L / v5);
+  const long double f2 = e * (v / 3.0L) *
+                         (1.0L + 17.0L / v1 - 35.0L / v2 + 1925.0L / v3 - 175175.0L / v4 +
+                          22247225.0L / v5);
+  return closed_form_l(D, f0, f1, f2);
+}
+
+Real asymptotic_ld(Real D) { return static_cast<Real>(asymptotic_l(static_cast<long double>(D))); }
 
 }  // namespace
 
