@@ -97,11 +97,8 @@ bool same_rows(const std::vector<HistoryRow>& a, const std::vector<HistoryRow>& 
   return true;
 }
 
-/// Reusing the multigrid's coarse levels across the Reynolds solves (the default,
-/// TakeoffRunOptions::hierarchy_reuse) changes only how the linear steps converge, not what
-/// they converge to: the start-up history agrees with a build per solve to 1e-9, a thousandth
-/// of the take-off's Reynolds tolerance (1e-6; measured: ~1e-14).
-void hierarchy_reuse_keeps_the_history() {
+/// The coarse nutcracker's first 40 us at fixed 0.5 us steps, fully dynamic, no checkpoints.
+Case fixed_step_startup() {
   Case c = nutcracker(33);
   c.dynamics.mode = Dynamics::Mode::Dynamic;
   c.dynamics.start_time_s = 2e-6;
@@ -109,6 +106,15 @@ void hierarchy_reuse_keeps_the_history() {
   c.dynamics.adaptive = false;
   c.dynamics.dt_s = 0.5e-6;
   c.dynamics.checkpoint_every = 0;
+  return c;
+}
+
+/// Reusing the multigrid's coarse levels across the Reynolds solves (the default,
+/// TakeoffRunOptions::hierarchy_reuse) changes only how the linear steps converge, not what
+/// they converge to: the start-up history agrees with a build per solve to 1e-9, a thousandth
+/// of the take-off's Reynolds tolerance (1e-6; measured: ~1e-14).
+void hierarchy_reuse_keeps_the_history() {
+  Case c = fixed_step_startup();
   TakeoffRunOptions o;
   o.hierarchy_reuse = 1;
   const TakeoffRunResult ref = run_takeoff(c, o);
@@ -143,13 +149,7 @@ void hierarchy_reuse_keeps_the_history() {
 /// first linear step at forcing_max (0.1) and no rho d check the differences are 4e-7, 2e-6
 /// and 5e-6, and this test fails.
 void loose_linear_solves_keep_the_history() {
-  Case c = nutcracker(33);
-  c.dynamics.mode = Dynamics::Mode::Dynamic;
-  c.dynamics.start_time_s = 2e-6;
-  c.dynamics.end_time_s = 40e-6;
-  c.dynamics.adaptive = false;
-  c.dynamics.dt_s = 0.5e-6;
-  c.dynamics.checkpoint_every = 0;
+  Case c = fixed_step_startup();
   c.dynamics.reynolds_tolerance = 1e-10;
   const TakeoffRunResult ref = run_takeoff(c);
   c.dynamics.reynolds_tolerance = 1e-6;
