@@ -817,6 +817,24 @@ struct KrylovHalfStep {
   }
 };
 
+/// BiCGStab stopping at its half step: x += alpha ph, r = s, prr(i) = sum_j s^2.
+struct KrylovHalfUpdate {
+  View2D x, ph, r, s;
+  double alpha = 0.0;
+  View1D prr;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double rr = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      x(i, j) += alpha * ph(i, j);
+      const double v = s(i, j);
+      r(i, j) = v;
+      rr += v * v;
+    }
+    prr(i) = rr;
+  }
+};
+
 /// pts(i) = sum_j t s.
 struct KrylovDot {
   View2D a, b;

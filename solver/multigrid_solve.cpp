@@ -276,11 +276,9 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
                          KrylovHalfStep{ks_, kr_, kv_, alpha, f.partial, ny});
     const double half_norm = std::sqrt(sum_partial(f.partial));
     if (half_norm <= target) {
-      // converged at the half step: x += alpha M^{-1} p, r = s (KrylovUpdate with omega = 0
-      // leaves sh and t out), one cycle instead of two
-      Kokkos::parallel_for("liftoff::Multigrid::krylov_update", rows,
-                           KrylovUpdate{x, kph_, ksh_, kr_, ks_, kt_, krhat_, alpha, 0.0,
-                                        f.partial, f.partial2, ny});
+      // converged at the half step: x += alpha M^{-1} p, r = s, one cycle instead of two
+      Kokkos::parallel_for("liftoff::Multigrid::krylov_half_update", rows,
+                           KrylovHalfUpdate{x, kph_, kr_, ks_, alpha, f.partial, ny});
       res.cycles += 1;
       norm = std::sqrt(sum_partial(f.partial));
       res.history.push_back(norm);
