@@ -817,21 +817,13 @@ struct KrylovHalfStep {
   }
 };
 
-/// BiCGStab stopping at its half step: x += alpha ph, r = s, prr(i) = sum_j s^2.
+/// BiCGStab stopping at its half step: x += alpha ph (KrylovHalfStep has s and its norm).
 struct KrylovHalfUpdate {
-  View2D x, ph, r, s;
+  View2D x, ph;
   double alpha = 0.0;
-  View1D prr;
   int ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
-    double rr = 0.0;
-    for (int j = 0; j < ny; ++j) {
-      x(i, j) += alpha * ph(i, j);
-      const double v = s(i, j);
-      r(i, j) = v;
-      rr += v * v;
-    }
-    prr(i) = rr;
+    for (int j = 0; j < ny; ++j) x(i, j) += alpha * ph(i, j);
   }
 };
 

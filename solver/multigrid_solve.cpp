@@ -276,11 +276,12 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
                          KrylovHalfStep{ks_, kr_, kv_, alpha, f.partial, ny});
     const double half_norm = std::sqrt(sum_partial(f.partial));
     if (half_norm <= target) {
-      // converged at the half step: x += alpha M^{-1} p, r = s, one cycle instead of two
+      // converged at the half step: x += alpha M^{-1} p, one cycle instead of two (the
+      // recursion's residual is s; the true one is taken after the loop)
       Kokkos::parallel_for("liftoff::Multigrid::krylov_half_update", rows,
-                           KrylovHalfUpdate{x, kph_, kr_, ks_, alpha, f.partial, ny});
+                           KrylovHalfUpdate{x, kph_, alpha, ny});
       res.cycles += 1;
-      norm = std::sqrt(sum_partial(f.partial));
+      norm = half_norm;
       res.history.push_back(norm);
       check_residual(norm, res.initial_residual, iteration, "BiCGStab half step");
       break;
