@@ -30,8 +30,8 @@ enum class FlowFactorKind : int {
 /// and slopes of the exact formula at both ends), stored as power-basis coefficients
 /// coef(4 m + i) of u^i: one 32-byte record per evaluation. With D = 2^e (K + k + u)/K,
 /// dR/dD = (K + k + u) (dR/du) / D, so Q̂ = 6 R/D + 1 and g = 6 dQ_P/dD = 6 dR/dD + 1 take one
-/// division. K = 32: relative width 1/32 per interval (like 0.016 - 0.031 in ln D),
-/// interpolation error below 1e-9. Outside the table:
+/// division. K = 64 (the default): relative width 1/64 per interval (like 0.008 - 0.016 in
+/// ln D), interpolation error 2.3e-10. Outside the table:
 ///  - D < D_lo = 2^e_lo: R continues linearly in s = ln D with the end slope. This is the
 ///    free-molecular (Knudsen) asymptote of the exact formula, Q_P ~ -ln(D)/sqrt(pi) + const,
 ///    so Q_P and Q̂ stay finite for D > 0, grow monotonically as D -> 0, and are C1 at D_lo.
@@ -49,10 +49,8 @@ struct FlowFactorModel {
   int biased_e_lo = 0;   ///< biased IEEE exponent of D_lo = 2^e_lo (1023 + e_lo)
   int n_oct = 0;         ///< octaves in the table
   int log2_per_octave = 6;
-  int mant_shift = 46;        ///< 52 - log2_per_octave: the mantissa bits below the interval index
-  double u_scale = 0.0;       ///< 2^-mant_shift
+  double u_scale = 0.0;  ///< 2^-(52 - log2_per_octave): the mantissa bits below the interval index as u
   double s_lo = 0.0;     ///< ln D_lo
-  double D_hi = 0.0;     ///< upper end
   double lo_R = 0.0, lo_dR = 0.0;  ///< R and dR/ds at D_lo (the linear continuation below)
   double hi_A = 0.0, hi_B = 0.0;   ///< R = hi_A + hi_B / D at and above D_hi
 
@@ -64,10 +62,11 @@ struct FlowFactorModel {
     const int oct = static_cast<int>(bits >> 52) - biased_e_lo;  // D > 0: no sign bit
     double r, dRdD;
     if (oct >= 0 && oct < n_oct) {
+      const int shift = 52 - log2_per_octave;  // mantissa bits below the interval index
       const std::uint64_t mant = bits & ((std::uint64_t(1) << 52) - 1);
-      const int k = static_cast<int>(mant >> mant_shift);
+      const int k = static_cast<int>(mant >> shift);
       const double u = static_cast<double>(static_cast<std::int64_t>(
-                           mant & ((std::uint64_t(1) << mant_shift) - 1))) * u_scale;
+                           mant & ((std::uint64_t(1) << shift) - 1))) * u_scale;
       const int b = 4 * ((oct << log2_per_octave) + k);
       const double a0 = coef(b), a1 = coef(b + 1), a2 = coef(b + 2), a3 = coef(b + 3);
       r = a0 + u * (a1 + u * (a2 + u * a3));

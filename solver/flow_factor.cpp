@@ -26,21 +26,13 @@ constexpr double kSqrtPi = 1.7724538509055160273;
 #if LIFTOFF_HAVE_QUADMATH
 using Real = __float128;
 const Real kSqrtPiL = strtoflt128("1.772453850905516027298167483341145", nullptr);
-const Real kPiL = strtoflt128("3.141592653589793238462643383279503", nullptr);
 const Real kEulerGamma = strtoflt128("0.5772156649015328606065120900824024", nullptr);
 Real rlog(Real x) { return logq(x); }
-Real rexp(Real x) { return expq(x); }
-Real rsqrt(Real x) { return sqrtq(x); }
-Real rpow(Real x, Real y) { return powq(x, y); }
 #else
 using Real = long double;
 const Real kSqrtPiL = 1.772453850905516027298167483341145L;
-const Real kPiL = 3.141592653589793238462643383279503L;
 const Real kEulerGamma = 0.5772156649015328606065120900824024L;
 Real rlog(Real x) { return std::log(x); }
-Real rexp(Real x) { return std::exp(x); }
-Real rsqrt(Real x) { return std::sqrt(x); }
-Real rpow(Real x, Real y) { return std::pow(x, y); }
 #endif
 
 struct SeriesCoefficients {
@@ -59,16 +51,17 @@ struct SeriesCoefficients {
   }
 };
 
-Real closed_form(Real D, Real f0, Real f1, Real f2) {
-  const Real sp = kSqrtPiL;
-  const Real D2 = D * D;
-  const Real c11 = 8.0L - D2 * D * (sp / 12.0L - D / 16.0L) - 2.0L * D * (4.0L + D2) * f0 -
-                   (16.0L + D2 * (8.0L + D2 / 8.0L)) * f1 - D * (16.0L + D2) * f2;
-  const Real c22 = 1.0L - 2.0L * f1;
-  const Real c12 = 2.0L - 0.5L * sp * D + D2 / 4.0L - 2.0L * D * f0 - (4.0L + D2 / 2.0L) * f1 -
-                   2.0L * D * f2;
-  const Real delta = c11 * c22 - c12 * c12;
-  const Real q = (sp / delta) * (c11 - D2 * (c12 / 6.0L - D2 * c22 / 144.0L));
+// The closed form shared by both branches, in the precision T of its caller (sp = sqrt(pi) in T).
+template <class T>
+T closed_form(T D, T f0, T f1, T f2, T sp) {
+  const T D2 = D * D;
+  const T c11 = 8.0L - D2 * D * (sp / 12.0L - D / 16.0L) - 2.0L * D * (4.0L + D2) * f0 -
+                (16.0L + D2 * (8.0L + D2 / 8.0L)) * f1 - D * (16.0L + D2) * f2;
+  const T c22 = 1.0L - 2.0L * f1;
+  const T c12 = 2.0L - 0.5L * sp * D + D2 / 4.0L - 2.0L * D * f0 - (4.0L + D2 / 2.0L) * f1 -
+                2.0L * D * f2;
+  const T delta = c11 * c22 - c12 * c12;
+  const T q = (sp / delta) * (c11 - D2 * (c12 / 6.0L - D2 * c22 / 144.0L));
   return q - 1.0L / D;
 }
 
@@ -85,31 +78,21 @@ Real series_ld(Real D) {
   }
   const Real f0 = -S0 / 2.0L, f1 = (S1 + 1.0L) / 2.0L,
              f2 = kSqrtPiL / 4.0L - (S2 + 1.0L) * D / 2.0L;
-  return closed_form(D, f0, f1, f2);
+  return closed_form(D, f0, f1, f2, kSqrtPiL);
 }
 
 // The asymptotic branch in long double (x87, far faster than __float128): it is used from D = 1.5
 // up, where the closed form loses only a few digits (its determinant cancels about like 1/D), so
 // long double's 64-bit mantissa keeps it within 1.1e-15 of the __float128 evaluation for
 // D = 1.5 .. 3e4 (checked when this replaced it; the table ends at 16384).
-long double closed_form_l(long double D, long double f0, long double f1, long double f2) {
-  const long double sp = 1.772453850905516027298167483341145L;
-  const long double D2 = D * D;
-  const long double c11 = 8.0L - D2 * D * (sp / 12.0L - D / 16.0L) - 2.0L * D * (4.0L + D2) * f0 -
-                          (16.0L + D2 * (8.0L + D2 / 8.0L)) * f1 - D * (16.0L + D2) * f2;
-  const long double c22 = 1.0L - 2.0L * f1;
-  const long double c12 = 2.0L - 0.5L * sp * D + D2 / 4.0L - 2.0L * D * f0 - (4.0L + D2 / 2.0L) * f1 -
-                          2.0L * D * f2;
-  const long double delta = c11 * c22 - c12 * c12;
-  const long double q = (sp / delta) * (c11 - D2 * (c12 / 6.0L - D2 * c22 / 144.0L));
-  return q - 1.0L / D;
-}
+constexpr long double kSqrtPiLD = 1.772453850905516027298167483341145L;
+constexpr long double kPiLD = 3.141592653589793238462643383279503L;
 
 long double asymptotic_l(long double D) {
   const long double v = 3.0L * std::pow(D / 2.0L, 2.0L / 3.0L);
   const long double v1 = 12.0L * v, v2 = 24.0L * v * v1, v3 = 36.0L * v * v2, v4 = 48.0L * v * v3,
                     v5 = 60.0L * v * v4;
-  const long double e = std::sqrt(3.141592653589793238462643383279503L / 3.0L) * std::exp(-v);
+  const long double e = std::sqrt(kPiLD / 3.0L) * std::exp(-v);
   const long double f0 =
       e * (1.0L - 1.0L / v1 + 25.0L / v2 - 1225.0L / v3 + 89425.0L / v4 - 7263025.0L / v5);
   const long double f1 = e * std::sqrt(v / 3.0L) *
@@ -117,7 +100,7 @@ long double asymptotic_l(long double D) {
   const long double f2 = e * (v / 3.0L) *
                          (1.0L + 17.0L / v1 - 35.0L / v2 + 1925.0L / v3 - 175175.0L / v4 +
                           22247225.0L / v5);
-  return closed_form_l(D, f0, f1, f2);
+  return closed_form(D, f0, f1, f2, kSqrtPiLD);
 }
 
 Real asymptotic_ld(Real D) { return static_cast<Real>(asymptotic_l(static_cast<long double>(D))); }
@@ -192,7 +175,6 @@ FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, 
     m.biased_e_lo = 1023 + e_lo;
     m.n_oct = e_hi - e_lo;
     m.log2_per_octave = L;
-    m.mant_shift = 52 - L;
     m.u_scale = std::ldexp(1.0, -(52 - L));
     const int intervals = m.n_oct * K;
     // R(s) = Q_P(e^s) - e^s / 6 and dR/ds (4th-order central difference, h = 1e-3: ~1e-14)
@@ -220,7 +202,6 @@ FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, 
         m.lo_dR = dR;
       }
       if (n == intervals) {
-        m.D_hi = D;
         m.hi_B = -D * dR;
         m.hi_A = R - m.hi_B / D;
       }
@@ -251,10 +232,8 @@ FlowFactor make_flow_factor(SlipModel slip, double kappa, double accommodation, 
   ff.device.biased_e_lo = m.biased_e_lo;
   ff.device.n_oct = m.n_oct;
   ff.device.log2_per_octave = m.log2_per_octave;
-  ff.device.mant_shift = m.mant_shift;
   ff.device.u_scale = m.u_scale;
   ff.device.s_lo = m.s_lo;
-  ff.device.D_hi = m.D_hi;
   ff.device.lo_R = m.lo_R;
   ff.device.lo_dR = m.lo_dR;
   ff.device.hi_A = m.hi_A;
