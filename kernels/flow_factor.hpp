@@ -91,12 +91,15 @@ struct FlowFactorModel {
     dqp_dD = g / 6.0;
   }
 
-  /// Q̂(zeta) and g = d(Q̂ zeta)/d zeta for zeta = P H.
-  KOKKOS_FORCEINLINE_FUNCTION void evaluate(double zeta, double& qhat, double& g) const {
-    if (kind == static_cast<int>(FlowFactorKind::Continuum)) {
+  /// evaluate() for a kind known at compile time (Kind = static_cast<int>(FlowFactorKind)):
+  /// kernels that run per face instantiate one body per kind instead of branching on `kind`
+  /// (which must equal Kind).
+  template <int Kind>
+  KOKKOS_FORCEINLINE_FUNCTION void evaluate_as(double zeta, double& qhat, double& g) const {
+    if constexpr (Kind == static_cast<int>(FlowFactorKind::Continuum)) {
       qhat = 1.0;
       g = 1.0;
-    } else if (kind == static_cast<int>(FlowFactorKind::Polynomial)) {
+    } else if constexpr (Kind == static_cast<int>(FlowFactorKind::Polynomial)) {
       const double z = kmath::fmax(zeta, 1e-300);
       const double K = kappa / z;
       qhat = 1.0 + c1 * K + c2 * K * K;
@@ -105,6 +108,16 @@ struct FlowFactorModel {
       // Q̂(zeta) = Q̂_FK(D0 zeta); d(Q̂ zeta)/d zeta = d(Q̂ D)/dD = 6 dQ_P/dD
       fk_evaluate(D0 * kmath::fmax(zeta, 1e-300), qhat, g);
     }
+  }
+
+  /// Q̂(zeta) and g = d(Q̂ zeta)/d zeta for zeta = P H.
+  KOKKOS_FORCEINLINE_FUNCTION void evaluate(double zeta, double& qhat, double& g) const {
+    if (kind == static_cast<int>(FlowFactorKind::Continuum))
+      evaluate_as<static_cast<int>(FlowFactorKind::Continuum)>(zeta, qhat, g);
+    else if (kind == static_cast<int>(FlowFactorKind::Polynomial))
+      evaluate_as<static_cast<int>(FlowFactorKind::Polynomial)>(zeta, qhat, g);
+    else
+      evaluate_as<static_cast<int>(FlowFactorKind::FukuiKaneko)>(zeta, qhat, g);
   }
 
   KOKKOS_INLINE_FUNCTION double qhat(double zeta) const {

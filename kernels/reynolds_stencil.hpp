@@ -12,6 +12,8 @@
 // Gamma on P through a; Picard drops it (frozen coefficients, an M-matrix).
 // The assembled system is in delta form, Patankar convention (solver/stencil.hpp):
 //   aP dP_P = aE dP_E + aW dP_W + aN dP_N + aS dP_S + b,  b = -R_P.
+#include <type_traits>
+
 #include "kernels/flow_factor.hpp"
 #include "kernels/types.hpp"
 
@@ -20,71 +22,70 @@ namespace liftoff {
 /// Scheme codes (same order as liftoff::DiffScheme).
 enum ReynoldsSchemeCode : int { kUpwind = 0, kHybrid = 1, kPowerLaw = 2, kCentral = 3, kExponential = 4 };
 
-/// Patankar scheme function A(Pe) (Pe >= 0) and B(Pe) = d(D A(|F|/D))/dD = A - Pe A'(Pe).
-KOKKOS_FORCEINLINE_FUNCTION void scheme_function(int scheme, double pe, double& A, double& B) {
-  switch (scheme) {
-    case kUpwind:
-      A = 1.0;
-      B = 1.0;
-      break;
-    case kHybrid:
-      A = kmath::fmax(0.0, 1.0 - 0.5 * pe);
-      B = pe < 2.0 ? 1.0 : 0.0;
-      break;
-    case kCentral:
-      A = 1.0 - 0.5 * pe;
-      B = 1.0;
-      break;
-    case kExponential:
-      if (pe < 1e-4) {
-        A = 1.0 - 0.5 * pe + pe * pe / 12.0;
-        B = 1.0 - pe * pe / 12.0;
-      } else if (pe > 600.0) {
-        A = 0.0;
-        B = 0.0;
-      } else {
-        const double e = kmath::exp(pe);
-        A = pe / (e - 1.0);
-        B = pe * pe * e / ((e - 1.0) * (e - 1.0));
-      }
-      break;
-    default: {  // power law
-      const double t = 1.0 - 0.1 * pe;
-      if (t <= 0.0) {
-        A = 0.0;
-        B = 0.0;
-      } else {
-        const double t2 = t * t, t4 = t2 * t2;
-        A = t4 * t;
-        B = t4 * (1.0 + 0.4 * pe);
-      }
+/// Patankar scheme function A(Pe) (Pe >= 0) and B(Pe) = d(D A(|F|/D))/dD = A - Pe A'(Pe), for a
+/// scheme known at compile time (the face-flux kernel is instantiated per scheme).
+template <int Scheme>
+KOKKOS_FORCEINLINE_FUNCTION void scheme_function(double pe, double& A, double& B) {
+  if constexpr (Scheme == kUpwind) {
+    A = 1.0;
+    B = 1.0;
+  } else if constexpr (Scheme == kHybrid) {
+    A = kmath::fmax(0.0, 1.0 - 0.5 * pe);
+    B = pe < 2.0 ? 1.0 : 0.0;
+  } else if constexpr (Scheme == kCentral) {
+    A = 1.0 - 0.5 * pe;
+    B = 1.0;
+  } else if constexpr (Scheme == kExponential) {
+    if (pe < 1e-4) {
+      A = 1.0 - 0.5 * pe + pe * pe / 12.0;
+      B = 1.0 - pe * pe / 12.0;
+    } else if (pe > 600.0) {
+      A = 0.0;
+      B = 0.0;
+    } else {
+      const double e = kmath::exp(pe);
+      A = pe / (e - 1.0);
+      B = pe * pe * e / ((e - 1.0) * (e - 1.0));
+    }
+  } else {  // power law
+    static_assert(Scheme == kPowerLaw, "unknown scheme code");
+    const double t = 1.0 - 0.1 * pe;
+    if (t <= 0.0) {
+      A = 0.0;
+      B = 0.0;
+    } else {
+      const double t2 = t * t, t4 = t2 * t2;
+      A = t4 * t;
+      B = t4 * (1.0 + 0.4 * pe);
     }
   }
 }
 
-/// Flux from L to R through one face and its derivatives.
+/// Flux from L to R through one face and its derivatives, for scheme code Scheme and flow
+/// factor kind Kind (FlowFactorModel::evaluate_as).
 /// lam: bearing number normal to the face; len: face length; geo = len / delta (nondim.).
 /// Face coefficient Gamma_f = Q̂(P_f H_f) P_f H_f^3 at the mean face spacing H_f, or, with
 /// extremes (CML Air's face rule), a two-point rule over the face's shallowest and deepest
 /// spacing, Gamma_f = P_f ((1 - w_hi) Q̂(P_f H_lo) H_lo^3 + w_hi Q̂(P_f H_hi) H_hi^3), whose
 /// weight w_hi = (H_f - H_lo) / (H_hi - H_lo) makes the weighted spacing the face mean H_f. The
 /// Couette part (F = lam H_f len) uses the mean spacing either way.
-KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
-                                               double PL, double PR, double Hf, double lam,
-                                               double len, double geo, double& J, double& dJdL,
-                                               double& dJdR, bool extremes = false,
-                                               double Hlo = 0.0, double Hhi = 0.0,
-                                               double w_hi = 0.5) {
+template <int Scheme, int Kind>
+KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, bool newton,
+                                                    double PL, double PR, double Hf, double lam,
+                                                    double len, double geo, double& J,
+                                                    double& dJdL, double& dJdR,
+                                                    bool extremes = false, double Hlo = 0.0,
+                                                    double Hhi = 0.0, double w_hi = 0.5) {
   const double Pf = 0.5 * (PL + PR);
   double q, g, H3, D;
   if (!extremes) {
-    ff.evaluate(Pf * Hf, q, g);
+    ff.evaluate_as<Kind>(Pf * Hf, q, g);
     H3 = Hf * Hf * Hf;
     D = geo * q * Pf * H3;
   } else {
     double q1, g1, q2, g2;
-    ff.evaluate(Pf * Hlo, q1, g1);
-    ff.evaluate(Pf * Hhi, q2, g2);
+    ff.evaluate_as<Kind>(Pf * Hlo, q1, g1);
+    ff.evaluate_as<Kind>(Pf * Hhi, q2, g2);
     const double l3 = Hlo * Hlo * Hlo, u3 = Hhi * Hhi * Hhi;
     // written as q H3 with H3 = 1 so that the Newton term below, g H3, is the mean of g H^3
     q = (1.0 - w_hi) * q1 * l3 + w_hi * q2 * u3;
@@ -95,7 +96,7 @@ KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, 
   const double F = lam * Hf * len;
   const double pe = D > 0.0 ? kmath::fabs(F) / D : 1e300;
   double A, B;
-  scheme_function(scheme, pe, A, B);
+  scheme_function<Scheme>(pe, A, B);
   const double a = D * A + kmath::fmax(-F, 0.0);
   J = F * PL + a * (PL - PR);
   dJdL = F + a;
@@ -107,11 +108,40 @@ KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, 
   }
 }
 
+/// reynolds_face_flux with the scheme and the flow-factor kind (ff.kind) chosen at run time, for
+/// single evaluations (tests, checks); the per-face kernel is instantiated per scheme and kind.
+KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
+                                               double PL, double PR, double Hf, double lam,
+                                               double len, double geo, double& J, double& dJdL,
+                                               double& dJdR, bool extremes = false,
+                                               double Hlo = 0.0, double Hhi = 0.0,
+                                               double w_hi = 0.5) {
+  auto with_kind = [&](auto scheme_tag) {
+    constexpr int S = decltype(scheme_tag)::value;
+    if (ff.kind == static_cast<int>(FlowFactorKind::Continuum))
+      reynolds_face_flux<S, static_cast<int>(FlowFactorKind::Continuum)>(
+          ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR, extremes, Hlo, Hhi, w_hi);
+    else if (ff.kind == static_cast<int>(FlowFactorKind::Polynomial))
+      reynolds_face_flux<S, static_cast<int>(FlowFactorKind::Polynomial)>(
+          ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR, extremes, Hlo, Hhi, w_hi);
+    else
+      reynolds_face_flux<S, static_cast<int>(FlowFactorKind::FukuiKaneko)>(
+          ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR, extremes, Hlo, Hhi, w_hi);
+  };
+  switch (scheme) {
+    case kUpwind: with_kind(std::integral_constant<int, kUpwind>()); break;
+    case kHybrid: with_kind(std::integral_constant<int, kHybrid>()); break;
+    case kCentral: with_kind(std::integral_constant<int, kCentral>()); break;
+    case kExponential: with_kind(std::integral_constant<int, kExponential>()); break;
+    default: with_kind(std::integral_constant<int, kPowerLaw>());
+  }
+}
+
 /// Face fluxes, each face once: x-face i (between nodes i-1 and i, i = 1..nx-1, j < ny) into
 /// Jx, dLx, dRx and y-face j (between nodes (i, j-1) and (i, j), j = 1..ny-1, i < nx) into
 /// Jy, dLy, dRy (J, dJ/dP_L, dJ/dP_R of reynolds_face_flux, L the lower index). Boundary faces
 /// (i = 0, nx; j = 0, ny) are not touched: no node's residual uses them. Run over
-/// (nx + 1) x (ny + 1). Without derivatives (a residual alone) only Jx, Jy are written.
+/// (nx + 1) x (ny + 1) through ReynoldsFaceFluxesFor. Without derivatives (a residual alone) only Jx, Jy are written.
 /// extremes: CML's face rule (reynolds_face_flux), with the face's shallowest and deepest
 /// spacing h_f + lo_x(i, j) and h_f + hi_x(i, j) (m; lo <= 0 <= hi, attitude independent:
 /// Clearance's recess extremes about the face mean), likewise lo_y, hi_y. A shallowest spacing
@@ -139,14 +169,18 @@ struct ReynoldsFaceFluxes {
     return true;
   }
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+  /// The two faces of index (i, j) for scheme code Scheme and flow-factor kind Kind (which
+  /// must be `scheme` and `ff.kind`): launch ReynoldsFaceFluxesFor<Scheme, Kind>.
+  template <int Scheme, int Kind>
+  KOKKOS_FORCEINLINE_FUNCTION void faces(const int i, const int j) const {
     double J, dL, dR;
     if (i >= 1 && i < nx && j < ny) {
       const double h = h_xf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
       const bool spread = extremes && two_point(h, lo_x(i, j), hi_x(i, j), Hlo, Hhi, w_hi);
-      reynolds_face_flux(ff, scheme, newton, P(i - 1, j), P(i, j), h * inv_hm,
-                         lam_x(i, j), len_x(i, j), geo_x(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
+      reynolds_face_flux<Scheme, Kind>(ff, newton, P(i - 1, j), P(i, j), h * inv_hm, lam_x(i, j),
+                                       len_x(i, j), geo_x(i, j), J, dL, dR, spread, Hlo, Hhi,
+                                       w_hi);
       Jx(i, j) = J;
       if (derivatives) {
         dLx(i, j) = dL;
@@ -157,14 +191,25 @@ struct ReynoldsFaceFluxes {
       const double h = h_yf(i, j);
       double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
       const bool spread = extremes && two_point(h, lo_y(i, j), hi_y(i, j), Hlo, Hhi, w_hi);
-      reynolds_face_flux(ff, scheme, newton, P(i, j - 1), P(i, j), h * inv_hm,
-                         lam_y(i, j), len_y(i, j), geo_y(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
+      reynolds_face_flux<Scheme, Kind>(ff, newton, P(i, j - 1), P(i, j), h * inv_hm, lam_y(i, j),
+                                       len_y(i, j), geo_y(i, j), J, dL, dR, spread, Hlo, Hhi,
+                                       w_hi);
       Jy(i, j) = J;
       if (derivatives) {
         dLy(i, j) = dL;
         dRy(i, j) = dR;
       }
     }
+  }
+};
+
+/// ReynoldsFaceFluxes for one scheme and flow-factor kind, fixed at compile time (for_nodes
+/// over (nx + 1) x (ny + 1)); the host picks the instantiation from f.scheme and f.ff.kind.
+template <int Scheme, int Kind>
+struct ReynoldsFaceFluxesFor {
+  ReynoldsFaceFluxes f;
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(const int i, const int j) const {
+    f.faces<Scheme, Kind>(i, j);
   }
 };
 
