@@ -80,15 +80,16 @@ struct StencilLineSystem {
 /// Most lines of one colour that one work item of ZebraLineSweep relaxes together.
 constexpr int kMaxLineBlock = 16;
 
-/// Fields of a packed line layout (LinePack): a level's coefficients of the lines of one
-/// direction copied, per colour, in the order ZebraLineSweep walks them, plus its scratch.
+/// Fields of a packed line layout (LineFactor): the lines of one direction of a level, per
+/// colour in the order ZebraLineSweep walks them, as their Thomas factorisation (the inverse
+/// pivots and the eliminated upper diagonal, which depend only on the operator) with the
+/// couplings that the sweeps still read.
 enum LinePackField {
-  kPackDiag = 0,  // aP
-  kPackLo,        // along-line lower (x-lines: aW), upper:
-  kPackHi,
-  kPackMinus,     // minus-side line (x-lines: aS), plus-side:
+  kPackInvPivot = 0,  // 1 / pivot of the forward elimination
+  kPackLo,            // along-line lower coefficient (x-lines: aW)
+  kPackGamma,         // eliminated upper diagonal: -a_hi / pivot (0 at a line's end)
+  kPackMinus,         // minus-side line (x-lines: aS), plus-side:
   kPackPlus,
-  kPackWork,      // the Thomas solve's scratch
   kPackFivePointFields,
   kPackMinusLo = kPackFivePointFields,  // nine-point corners (x-lines: aSW, aSE, aNW, aNE)
   kPackMinusHi,
@@ -103,31 +104,77 @@ KOKKOS_INLINE_FUNCTION long line_pack_entries(int count, int block, int n) {
   return static_cast<long>((count + block - 1) / block) * block * n;
 }
 
-/// Copies the coefficients of the lines of one direction into pack(field, e), e = colour offset
-/// (0; colour 1: line_pack_entries of colour 0) + (w n + k) block + m for line 2 (w block + m) +
-/// colour, step k along the line: the lines of a work item sit side by side, step after step.
-template <bool Nine>
-struct LinePack {
+/// Factors the line systems of one colour and direction into pack(field, e), e = pack_offset
+/// (0 for colour 0; colour 1: line_pack_entries of colour 0) + (w n + k) block + m for line
+/// 2 (w block + m) + colour, step k along the line: the lines of a work item sit side by side,
+/// step after step. Per node it stores the Thomas elimination of serial_tridiag_solve (pivot
+/// p_k = aP - (-a_lo) gamma_{k-1}, its inverse, gamma_k = -a_hi / p_k) and copies the couplings
+/// that the sweeps read, so that ZebraLineSweep's blocked lines skip the divisions and the pivot
+/// checks: a level's operator is fixed for all the sweeps of a solve (the finest) or of a
+/// hierarchy (the coarse ones). Same operations in the same order as serial_tridiag_solve, so
+/// the sweeps give the same bits. Launched like ZebraLineSweep (work item = up to `block`
+/// lines); reduces (max) the 1-based index of a line with a zero or non-finite pivot.
+template <bool Nine, int MaxBlock = kMaxLineBlock>
+struct LineFactor {
   StencilFields A;
   View2D pack;
-  int nx = 0, ny = 0, direction = 0, block = 1;
-  long colour1_offset = 0;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+  int nx = 0, ny = 0, direction = 0, colour = 0;
+  int block = 1;  ///< lines per work item, 1 .. MaxBlock
+  int count = 0;  ///< lines of this colour
+  long pack_offset = 0;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int item, int& bad_line) const {
     const bool xdir = direction == 0;
-    const int line = xdir ? j : i, k = xdir ? i : j, n = xdir ? nx : ny;
-    const int c = line % 2, L = line / 2;
-    const long e = (c == 0 ? 0 : colour1_offset) +
-                   (static_cast<long>(L / block) * n + k) * block + L % block;
-    pack(kPackDiag, e) = A.aP(i, j);
-    pack(kPackLo, e) = xdir ? A.aW(i, j) : A.aS(i, j);
-    pack(kPackHi, e) = xdir ? A.aE(i, j) : A.aN(i, j);
-    pack(kPackMinus, e) = xdir ? A.aS(i, j) : A.aW(i, j);
-    pack(kPackPlus, e) = xdir ? A.aN(i, j) : A.aE(i, j);
+    const int n = xdir ? nx : ny;
+    const int k0 = item * block;
+    const int nb = (k0 + block < count ? k0 + block : count) - k0;
+    const long ps = static_cast<long>(pack.stride(0));
+    double* const c0 = pack.data() + pack_offset + static_cast<long>(item) * block * n;
+    // every field of a level has aP's layout: node (k, m) at base + k s + m step
+    const long s0 = static_cast<long>(A.aP.stride(0)), s1 = static_cast<long>(A.aP.stride(1));
+    const long s = xdir ? s0 : s1, off = xdir ? s1 : s0, step = 2 * off;
+    const long base = (2 * k0 + colour) * off;
+    const double* const ap = A.aP.data() + base;
+    const double* const alo = (xdir ? A.aW : A.aS).data() + base;
+    const double* const ahi = (xdir ? A.aE : A.aN).data() + base;
+    const double* const am = (xdir ? A.aS : A.aW).data() + base;
+    const double* const apl = (xdir ? A.aN : A.aE).data() + base;
+    const double *am_lo = nullptr, *am_hi = nullptr, *ap_lo = nullptr, *ap_hi = nullptr;
     if constexpr (Nine) {
-      pack(kPackMinusLo, e) = A.aSW(i, j);
-      pack(kPackMinusHi, e) = xdir ? A.aSE(i, j) : A.aNW(i, j);
-      pack(kPackPlusLo, e) = xdir ? A.aNW(i, j) : A.aSE(i, j);
-      pack(kPackPlusHi, e) = A.aNE(i, j);
+      am_lo = A.aSW.data() + base;
+      am_hi = (xdir ? A.aSE : A.aNW).data() + base;
+      ap_lo = (xdir ? A.aNW : A.aSE).data() + base;
+      ap_hi = A.aNE.data() + base;
+    }
+    double gam[MaxBlock];
+    bool ok[MaxBlock];
+    for (int k = 0; k < n; ++k) {
+      const bool hi = k + 1 < n;
+      for (int m = 0; m < nb; ++m) {
+        const long p = k * s + m * step;
+        double* const c = c0 + static_cast<long>(k) * block + m;
+        const double ak = -alo[p];
+        const double pivot = k == 0 ? ap[p] : ap[p] - ak * gam[m];
+        const bool good = kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
+        ok[m] = k == 0 ? good : ok[m] && good;
+        const double inv = 1.0 / pivot;
+        gam[m] = hi ? -ahi[p] * inv : 0.0;
+        c[kPackInvPivot * ps] = inv;
+        c[kPackLo * ps] = alo[p];
+        c[kPackGamma * ps] = gam[m];
+        c[kPackMinus * ps] = am[p];
+        c[kPackPlus * ps] = apl[p];
+        if constexpr (Nine) {
+          c[kPackMinusLo * ps] = am_lo[p];
+          c[kPackMinusHi * ps] = am_hi[p];
+          c[kPackPlusLo * ps] = ap_lo[p];
+          c[kPackPlusHi * ps] = ap_hi[p];
+        }
+      }
+    }
+    for (int m = 0; m < nb; ++m) {
+      const int line = 2 * (k0 + m) + colour;
+      if (n > 0 && !ok[m] && line + 1 > bad_line) bad_line = line + 1;
     }
   }
 };
@@ -142,7 +189,8 @@ struct LinePack {
 /// several lines instead of one. Every line sees exactly the operations of serial_tridiag_solve
 /// in the same order, so the result is bitwise the same for every block width and every split of
 /// the items over threads. Reduces (max) the 1-based index of a line whose tridiagonal solve met
-/// a zero pivot (the reduction starts below 1: none).
+/// a zero pivot (the reduction starts below 1: none); the lines of a pack are not checked here
+/// (LineFactor checked them).
 template <bool Nine, int MaxBlock = 1>
 struct ZebraLineSweep {
   StencilFields A;
@@ -150,8 +198,8 @@ struct ZebraLineSweep {
   int nx = 0, ny = 0, direction = 0, colour = 0;
   int block = 1;  ///< lines per work item, 1 .. MaxBlock
   int count = 0;  ///< lines of this colour
-  /// Optional (block > 1): this direction's LinePack (same block), whose coefficients and
-  /// scratch the work items read instead of the strided fields; pack_offset: this colour's.
+  /// Optional (block > 1): this direction's LineFactor pack (same block), whose factorisation
+  /// and couplings the work items read instead of the strided fields; pack_offset: this colour's.
   View2D pack;
   long pack_offset = 0;
 
@@ -223,12 +271,37 @@ struct ZebraLineSweep {
     if (info != 0 && line + 1 > bad_line) bad_line = line + 1;
   }
 
+  /// d(k) of StencilLineSystem at grid index p with both neighbour lines present, coefficients
+  /// at c of am, apl (and the corners): lo, hi: the along-line neighbours exist.
+  KOKKOS_FORCEINLINE_FUNCTION static double line_rhs(const double* rhs, const double* xv,
+                                                     const double* am, const double* apl,
+                                                     const double* am_lo, const double* am_hi,
+                                                     const double* ap_lo, const double* ap_hi,
+                                                     long p, long c, long s, long off, bool lo,
+                                                     bool hi) {
+    double v = rhs[p];
+    const long qm = p - off, qp = p + off;
+    v += am[c] * xv[qm];
+    if constexpr (Nine) {
+      if (lo) v += am_lo[c] * xv[qm - s];
+      if (hi) v += am_hi[c] * xv[qm + s];
+    }
+    v += apl[c] * xv[qp];
+    if constexpr (Nine) {
+      if (lo) v += ap_lo[c] * xv[qp - s];
+      if (hi) v += ap_hi[c] * xv[qp + s];
+    }
+    return v;
+  }
+
   /// nb (<= MaxBlock) lines of colour-line indices k0 .. k0 + nb - 1 of work item `item`, each
   /// with both neighbour lines: the arithmetic of serial_tridiag_solve and StencilLineSystem,
-  /// line by line, with the loop over the lines innermost. Coefficients and scratch from the
-  /// strided fields or (Packed) from the LinePack. A line whose pivot fails is finished with
-  /// whatever values result (serial_tridiag_solve stops there; x is unspecified either way) and
-  /// reported.
+  /// line by line, with the loop over the lines innermost. With Packed the elimination comes
+  /// factored from the LineFactor pack (which checked the pivots): the forward pass is
+  /// x_k = (d_k - a_k x_{k-1}) / p_k with the stored 1 / p_k, the same operations on the same
+  /// values as the unpacked path, which factors from the strided fields as it goes. A line
+  /// whose pivot fails there is finished with whatever values result (serial_tridiag_solve
+  /// stops there; x is unspecified either way) and reported.
   template <bool Packed>
   KOKKOS_INLINE_FUNCTION void solve_block(const int item, const int k0, const int nb,
                                           int& bad_line) const {
@@ -244,14 +317,14 @@ struct ZebraLineSweep {
     const long cs = Packed ? block : s, cm = Packed ? 1 : step;
     const double *ap, *alo, *ahi, *am, *apl;
     const double *am_lo = nullptr, *am_hi = nullptr, *ap_lo = nullptr, *ap_hi = nullptr;
-    double* wv;
+    double* wv = nullptr;
     if constexpr (Packed) {
       const long ps = static_cast<long>(pack.stride(0));
       const double* c = pack.data() + pack_offset + static_cast<long>(item) * block * n +
                         (k0 - item * block);
-      ap = c + kPackDiag * ps;
+      ap = c + kPackInvPivot * ps;  // 1 / pivot
       alo = c + kPackLo * ps;
-      ahi = c + kPackHi * ps;
+      ahi = c + kPackGamma * ps;  // gamma
       am = c + kPackMinus * ps;
       apl = c + kPackPlus * ps;
       if constexpr (Nine) {
@@ -260,7 +333,6 @@ struct ZebraLineSweep {
         ap_lo = c + kPackPlusLo * ps;
         ap_hi = c + kPackPlusHi * ps;
       }
-      wv = const_cast<double*>(c) + kPackWork * ps;
     } else {
       ap = A.aP.data() + base;
       alo = (xdir ? A.aW : A.aS).data() + base;
@@ -277,63 +349,80 @@ struct ZebraLineSweep {
     }
     const double* rhs = A.b.data() + base;
     double* xv = x.data() + base;
-    // d(k) of StencilLineSystem (both neighbour lines present): grid index p, coefficient c
     auto d = [&](const long p, const long c, const bool lo, const bool hi) -> double {
-      double v = rhs[p];
-      const long qm = p - off, qp = p + off;
-      v += am[c] * xv[qm];
-      if constexpr (Nine) {
-        if (lo) v += am_lo[c] * xv[qm - s];
-        if (hi) v += am_hi[c] * xv[qm + s];
-      }
-      v += apl[c] * xv[qp];
-      if constexpr (Nine) {
-        if (lo) v += ap_lo[c] * xv[qp - s];
-        if (hi) v += ap_hi[c] * xv[qp + s];
-      }
-      return v;
+      return line_rhs(rhs, xv, am, apl, am_lo, am_hi, ap_lo, ap_hi, p, c, s, off, lo, hi);
     };
-    double gam[MaxBlock], xk[MaxBlock];
-    bool ok[MaxBlock];
-    {
-      const bool hi = n > 1;
+    double xk[MaxBlock];
+    if constexpr (Packed) {
+      const bool hi0 = n > 1;
       for (int m = 0; m < nb; ++m) {
         const long p = m * step, c = m * cm;
-        const double pivot = ap[c];
-        ok[m] = kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
-        const double inv = 1.0 / pivot;
-        gam[m] = hi ? -ahi[c] * inv : 0.0;
-        xk[m] = d(p, c, false, hi) * inv;
-        wv[c] = gam[m];
+        xk[m] = d(p, c, false, hi0) * ap[c];
         xv[p] = xk[m];
       }
-    }
-    for (int k = 1; k < n; ++k) {
-      const long pk = k * s, ck = k * cs;
-      const bool hi = k + 1 < n;
+      for (int k = 1; k < n; ++k) {
+        const long pk = k * s, ck = k * cs;
+        const bool hi = k + 1 < n;
+        for (int m = 0; m < nb; ++m) {
+          const long p = pk + m * step, c = ck + m * cm;
+          const double ak = -alo[c];
+          xk[m] = (d(p, c, true, hi) - ak * xk[m]) * ap[c];
+          xv[p] = xk[m];
+        }
+      }
+      for (int k = n - 2; k >= 0; --k) {
+        const long pk = k * s, ck = k * cs;
+        for (int m = 0; m < nb; ++m) {
+          const long p = pk + m * step, c = ck + m * cm;
+          xk[m] = xv[p] - ahi[c] * xk[m];
+          xv[p] = xk[m];
+        }
+      }
+      (void)bad_line;  // LineFactor checked the pivots
+      return;
+    } else {
+      double gam[MaxBlock];
+      bool ok[MaxBlock];
+      {
+        const bool hi = n > 1;
+        for (int m = 0; m < nb; ++m) {
+          const long p = m * step, c = m * cm;
+          const double pivot = ap[c];
+          ok[m] = kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
+          const double inv = 1.0 / pivot;
+          gam[m] = hi ? -ahi[c] * inv : 0.0;
+          xk[m] = d(p, c, false, hi) * inv;
+          wv[c] = gam[m];
+          xv[p] = xk[m];
+        }
+      }
+      for (int k = 1; k < n; ++k) {
+        const long pk = k * s, ck = k * cs;
+        const bool hi = k + 1 < n;
+        for (int m = 0; m < nb; ++m) {
+          const long p = pk + m * step, c = ck + m * cm;
+          const double ak = -alo[c];
+          const double pivot = ap[c] - ak * gam[m];
+          ok[m] = ok[m] && kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
+          const double inv = 1.0 / pivot;
+          gam[m] = hi ? -ahi[c] * inv : 0.0;
+          xk[m] = (d(p, c, true, hi) - ak * xk[m]) * inv;
+          wv[c] = gam[m];
+          xv[p] = xk[m];
+        }
+      }
+      for (int k = n - 2; k >= 0; --k) {
+        const long pk = k * s, ck = k * cs;
+        for (int m = 0; m < nb; ++m) {
+          const long p = pk + m * step, c = ck + m * cm;
+          xk[m] = xv[p] - wv[c] * xk[m];
+          xv[p] = xk[m];
+        }
+      }
       for (int m = 0; m < nb; ++m) {
-        const long p = pk + m * step, c = ck + m * cm;
-        const double ak = -alo[c];
-        const double pivot = ap[c] - ak * gam[m];
-        ok[m] = ok[m] && kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
-        const double inv = 1.0 / pivot;
-        gam[m] = hi ? -ahi[c] * inv : 0.0;
-        xk[m] = (d(p, c, true, hi) - ak * xk[m]) * inv;
-        wv[c] = gam[m];
-        xv[p] = xk[m];
+        const int line = line0 + 2 * m;
+        if (!ok[m] && line + 1 > bad_line) bad_line = line + 1;
       }
-    }
-    for (int k = n - 2; k >= 0; --k) {
-      const long pk = k * s, ck = k * cs;
-      for (int m = 0; m < nb; ++m) {
-        const long p = pk + m * step, c = ck + m * cm;
-        xk[m] = xv[p] - wv[c] * xk[m];
-        xv[p] = xk[m];
-      }
-    }
-    for (int m = 0; m < nb; ++m) {
-      const int line = line0 + 2 * m;
-      if (!ok[m] && line + 1 > bad_line) bad_line = line + 1;
     }
   }
 };
@@ -348,8 +437,9 @@ inline int zebra_lines_of_colour(int nlines, int colour) { return (nlines - colo
 
 /// `sweeps` alternating zebra sweeps (x-lines even, odd, then y-lines even, odd) of a small
 /// level in one work item: the colours in the order of separate ZebraLineSweep launches, each
-/// line as ZebraLineSweep<Nine, 1> solves it, so the result is the same bits; one launch instead
-/// of 4 per sweep (on the coarsest level 80 per cycle, each a fork and join of every thread).
+/// line as ZebraLineSweep solves it (from the direction's LineFactor pack where the level has
+/// one, in the level's blocks), so the result is the same bits; one launch instead of 4 per
+/// sweep (on the coarsest level 80 per cycle, each a fork and join of every thread).
 /// Reduces (max) 0 or, for the first colour with a zero pivot, its largest failing line + 1 +
 /// direction * kSerialRelaxDirection; later sweeps are then skipped.
 constexpr int kSerialRelaxDirection = 1 << 28;
@@ -358,15 +448,27 @@ struct ZebraRelaxSerial {
   StencilFields A;
   View2D x, work;
   int nx = 0, ny = 0, sweeps = 1;
+  View2D pack[2];                 ///< per direction: the level's pack, or empty (lines alone)
+  int block[2] = {1, 1};          ///< per direction: the pack's block
+  long pack_colour1[2] = {0, 0};  ///< per direction: colour 1's offset in the pack
   KOKKOS_INLINE_FUNCTION void operator()(const int, int& failure) const {
     for (int sweep = 0; sweep < sweeps; ++sweep)
       for (int direction = 0; direction < 2; ++direction)
         for (int colour = 0; colour < 2; ++colour) {
           const int count = ((direction == 0 ? ny : nx) - colour + 1) / 2;  // zebra_lines_of_colour
-          const ZebraLineSweep<Nine, 1> op{A,     x, work,  nx,       ny, direction,
-                                           colour, 1, count, View2D(), 0};
           int bad_line = 0;
-          for (int k = 0; k < count; ++k) op(k, bad_line);
+          if (pack[direction].data() != nullptr) {
+            const int b = block[direction];
+            const ZebraLineSweep<Nine, kMaxLineBlock> op{
+                A,     x, work,  nx, ny, direction, colour, b, count, pack[direction],
+                colour == 0 ? 0 : pack_colour1[direction]};
+            const int items = (count + b - 1) / b;  // zebra_line_blocks
+            for (int k = 0; k < items; ++k) op(k, bad_line);
+          } else {
+            const ZebraLineSweep<Nine, 1> op{A,     x, work,  nx,       ny, direction,
+                                             colour, 1, count, View2D(), 0};
+            for (int k = 0; k < count; ++k) op(k, bad_line);
+          }
           if (bad_line > 0) {
             const int code = bad_line + direction * kSerialRelaxDirection;
             if (code > failure) failure = code;
@@ -375,7 +477,6 @@ struct ZebraRelaxSerial {
         }
   }
 };
-
 
 /// q = A e (the operator without its right-hand side) at node (i, j).
 template <bool Nine>

@@ -94,9 +94,9 @@ class Multigrid {
     int nx = 0, ny = 0;
     int cx = 1, cy = 1;  ///< coarsening to the next level per direction (2: every other line)
     int line_block[2] = {1, 1};  ///< lines per work item of the line smoother: x-lines, y-lines
-    /// Per direction, where its lines are strided in memory and line_block > 1: the LinePack
-    /// of the level's coefficients (kernels/line_smoother.hpp), refreshed per solve, and the
-    /// offset of colour 1 in it. Empty otherwise.
+    /// Per direction, where line_block > 1: the LineFactor pack of the level's lines (their
+    /// Thomas factorisation and couplings, kernels/line_smoother.hpp), refreshed whenever the
+    /// level's operator is, and the offset of colour 1 in it. Empty otherwise.
     View2D pack[2];
     long pack_colour1[2] = {0, 0};
     StencilFields A;     ///< level 0: the caller's five-point system; coarse: nine-point, owned
@@ -116,8 +116,10 @@ class Multigrid {
   // relaxation (multigrid_relax.cpp)
   void relax(int l, int sweeps);
   void sweep_direction(int l, int direction);
-  void pack_lines(int l);  ///< copies level l's coefficients into its LinePacks
-  [[noreturn]] void throw_zero_pivot(int l, int direction, int line) const;
+  /// Factors level l's blocked lines into its packs (LineFactor); throws on a zero pivot.
+  void pack_lines(int l);
+  /// factoring: found by pack_lines (before cycle cycle_index_ + 1), else in a sweep.
+  [[noreturn]] void throw_zero_pivot(int l, int direction, int line, bool factoring = false) const;
   // transfer (multigrid_transfer.cpp)
   void coarse_operator(int l);
   void restrict_residual(int l);

@@ -37,11 +37,19 @@ int sweep_colour(const StencilFields& A, const View2D& x, const View2D& work, in
   return sweep_colour<Nine, 1>(A, x, work, nx, ny, direction, colour, 1, View2D(), 0);
 }
 
+/// Factors the lines of one direction and colour into the level's pack; returns LineFactor's
+/// reduction (1-based line index of a zero pivot, <= 0: none).
 template <bool Nine>
-void pack_direction(const StencilFields& A, const View2D& pack, int nx, int ny, int direction,
-                    int block, long colour1) {
-  for_nodes(direction == 0 ? "liftoff::LineSmoother::pack_x" : "liftoff::LineSmoother::pack_y", nx,
-            ny, LinePack<Nine>{A, pack, nx, ny, direction, block, colour1});
+int factor_colour(const StencilFields& A, const View2D& pack, int nx, int ny, int direction,
+                  int colour, int block, long pack_offset) {
+  const int count = zebra_lines_of_colour(direction == 0 ? ny : nx, colour);
+  int bad_line = 0;
+  if (count <= 0) return bad_line;
+  const LineFactor<Nine> op{A, pack, nx, ny, direction, colour, block, count, pack_offset};
+  Kokkos::parallel_reduce(
+      direction == 0 ? "liftoff::LineSmoother::factor_x" : "liftoff::LineSmoother::factor_y",
+      RangePolicy(0, zebra_line_blocks(count, block)), op, Kokkos::Max<int>(bad_line));
+  return bad_line;
 }
 }  // namespace
 
@@ -49,12 +57,15 @@ void Multigrid::pack_lines(int l) {
   Level& lev = levels_[l];
   for (int d = 0; d < 2; ++d) {
     if (lev.pack[d].data() == nullptr) continue;
-    if (l == 0)
-      pack_direction<false>(lev.A, lev.pack[d], lev.nx, lev.ny, d, lev.line_block[d],
-                            lev.pack_colour1[d]);
-    else
-      pack_direction<true>(lev.A, lev.pack[d], lev.nx, lev.ny, d, lev.line_block[d],
-                           lev.pack_colour1[d]);
+    for (int colour = 0; colour < 2; ++colour) {
+      const long offset = colour == 0 ? 0 : lev.pack_colour1[d];
+      const int bad_line =
+          l == 0 ? factor_colour<false>(lev.A, lev.pack[d], lev.nx, lev.ny, d, colour,
+                                        lev.line_block[d], offset)
+                 : factor_colour<true>(lev.A, lev.pack[d], lev.nx, lev.ny, d, colour,
+                                       lev.line_block[d], offset);
+      if (bad_line > 0) throw_zero_pivot(l, d, bad_line - 1, true);
+    }
   }
 }
 
@@ -73,12 +84,15 @@ void Multigrid::sweep_direction(int l, int direction) {
   }
 }
 
-void Multigrid::throw_zero_pivot(int l, int direction, int line) const {
+void Multigrid::throw_zero_pivot(int l, int direction, int line, bool factoring) const {
   const Level& lev = levels_[l];
   throw Error("Multigrid: zero pivot in the tridiagonal solve of " +
               std::string(direction == 0 ? "x-line j = " : "y-line i = ") + std::to_string(line) +
               " on level " + std::to_string(l) + " (" + std::to_string(lev.nx) + " x " +
-              std::to_string(lev.ny) + ") in cycle " + std::to_string(cycle_index_));
+              std::to_string(lev.ny) + ") " +
+              (factoring ? "found when the level's lines were factored before cycle " +
+                               std::to_string(cycle_index_ + 1)
+                         : "in cycle " + std::to_string(cycle_index_)));
 }
 
 void Multigrid::relax(int l, int sweeps) {
@@ -87,14 +101,25 @@ void Multigrid::relax(int l, int sweeps) {
   if (sweeps > 0 && static_cast<long>(lev.nx) * lev.ny <= kSerialRelaxCells) {
     int failure = 0;
     const RangePolicy one(0, 1);
+    auto serial = [&](auto op) {
+      op.A = lev.A;
+      op.x = lev.x;
+      op.work = lev.work;
+      op.nx = lev.nx;
+      op.ny = lev.ny;
+      op.sweeps = sweeps;
+      for (int d = 0; d < 2; ++d) {
+        op.pack[d] = lev.pack[d];
+        op.block[d] = lev.line_block[d];
+        op.pack_colour1[d] = lev.pack_colour1[d];
+      }
+      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one, op,
+                              Kokkos::Max<int>(failure));
+    };
     if (l == 0)
-      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one,
-                              ZebraRelaxSerial<false>{lev.A, lev.x, lev.work, lev.nx, lev.ny, sweeps},
-                              Kokkos::Max<int>(failure));
+      serial(ZebraRelaxSerial<false>{});
     else
-      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one,
-                              ZebraRelaxSerial<true>{lev.A, lev.x, lev.work, lev.nx, lev.ny, sweeps},
-                              Kokkos::Max<int>(failure));
+      serial(ZebraRelaxSerial<true>{});
     if (failure > 0) {
       const int direction = failure >= kSerialRelaxDirection ? 1 : 0;
       throw_zero_pivot(l, direction, failure - direction * kSerialRelaxDirection - 1);
@@ -113,9 +138,9 @@ MultigridResult Multigrid::relax_only(const Stencil5& A, View2D x, int max_sweep
   Kokkos::fence();
   Kokkos::Timer timer;
   bind_fine(A, x);
+  cycle_index_ = 0;
   pack_lines(0);
   MultigridResult res;
-  cycle_index_ = 0;
   res.initial_residual = residual(0);
   res.history.push_back(res.initial_residual);
   double norm = res.initial_residual;

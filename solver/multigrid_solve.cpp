@@ -124,9 +124,9 @@ MultigridResult Multigrid::solve(const Stencil5& A, View2D x) {
   bind_fine(A, x);
   transpose_restriction_ =
       options_.transpose_restriction && options_.cycle == MultigridOptions::Cycle::V;
+  cycle_index_ = 0;
   build_hierarchy();
   MultigridResult res;
-  cycle_index_ = 0;
   res.initial_residual = residual(0);
   res.history.push_back(res.initial_residual);
   if (!std::isfinite(res.initial_residual)) fail_non_finite(0, "initial residual");
@@ -154,12 +154,12 @@ MultigridResult Multigrid::solve_fmg(const Stencil5& A, View2D x) {
   bind_fine(A, x);
   transpose_restriction_ =
       options_.transpose_restriction && options_.cycle == MultigridOptions::Cycle::V;
+  cycle_index_ = 0;
   build_hierarchy();
   Level& f = levels_[0];
   Kokkos::parallel_for("liftoff::Multigrid::dirichlet_lift", MDPolicy2D({0, 0}, {f.nx, f.ny}),
                        DirichletLift{f.A.aP, f.A.b, f.mask, f.x});
   MultigridResult res;
-  cycle_index_ = 0;
   res.initial_residual = residual(0);
   res.history.push_back(res.initial_residual);
   if (!std::isfinite(res.initial_residual)) fail_non_finite(0, "initial residual");
@@ -229,12 +229,12 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
   Kokkos::Timer timer;
   bind_fine(A, x);
   transpose_restriction_ = false;
+  cycle_index_ = 0;
   prepare_hierarchy();
   Level& f = levels_[0];
   const int nx = f.nx, ny = f.ny;
   const RangePolicy rows(0, nx);
   MultigridResult res;
-  cycle_index_ = 0;
   res.initial_residual = residual(0);
   res.history.push_back(res.initial_residual);
   if (!std::isfinite(res.initial_residual)) fail_non_finite(0, "initial residual");
