@@ -496,6 +496,34 @@ KOKKOS_INLINE_FUNCTION double apply_operator(const StencilFields& A, const View2
   return q;
 }
 
+/// apply_operator along row i for j = 0 .. ny - 1, calling f(j, q): the same sums in the same
+/// order, with the neighbour tests taken once per row for its interior nodes (every neighbour
+/// present) instead of once per node.
+template <bool Nine, class F>
+KOKKOS_FORCEINLINE_FUNCTION void apply_operator_row(const StencilFields& A, const View2D& e,
+                                                    int nx, int ny, int i, const F& f) {
+  if (i == 0 || i + 1 >= nx || ny < 3) {
+    for (int j = 0; j < ny; ++j) f(j, apply_operator<Nine>(A, e, nx, ny, i, j));
+    return;
+  }
+  f(0, apply_operator<Nine>(A, e, nx, ny, i, 0));
+  for (int j = 1; j + 1 < ny; ++j) {
+    double q = A.aP(i, j) * e(i, j);
+    q -= A.aW(i, j) * e(i - 1, j);
+    q -= A.aE(i, j) * e(i + 1, j);
+    q -= A.aS(i, j) * e(i, j - 1);
+    q -= A.aN(i, j) * e(i, j + 1);
+    if constexpr (Nine) {
+      q -= A.aSW(i, j) * e(i - 1, j - 1);
+      q -= A.aSE(i, j) * e(i + 1, j - 1);
+      q -= A.aNW(i, j) * e(i - 1, j + 1);
+      q -= A.aNE(i, j) * e(i + 1, j + 1);
+    }
+    f(j, q);
+  }
+  f(ny - 1, apply_operator<Nine>(A, e, nx, ny, i, ny - 1));
+}
+
 /// r = b - A x row by row (row = fixed i), with partial(i) = sum_j r(i,j)^2.
 template <bool Nine>
 struct ResidualRows {
@@ -505,11 +533,11 @@ struct ResidualRows {
   int nx = 0, ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
     double sum = 0.0;
-    for (int j = 0; j < ny; ++j) {
-      const double v = A.b(i, j) - apply_operator<Nine>(A, x, nx, ny, i, j);
+    apply_operator_row<Nine>(A, x, nx, ny, i, [&](const int j, const double q) {
+      const double v = A.b(i, j) - q;
       r(i, j) = v;
       sum += v * v;
-    }
+    });
     partial(i) = sum;
   }
 };
@@ -812,6 +840,26 @@ struct RestrictResidual {
   // prolongation_weight (the slots found once per fine row and column).
   KOKKOS_FORCEINLINE_FUNCTION void operator()(const int I, const int J) const {
     const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
+    if (cx == 2 && cy == 2 && I >= 1 && 2 * I + 1 <= nx - 2 && J >= 1 && 2 * J + 1 <= ny - 2) {
+      // Interior of standard coarsening: fine rows 2I - 1, 2I, 2I + 1 see I as their upper,
+      // own and lower coarse neighbour (slots 1, 0, 0), likewise the columns: the loop below
+      // with the slots written out (same terms, same order).
+      double sum = 0.0;
+      auto add = [&](const double w, const int pi, const int pj) {
+        if (w != 0.0) sum += w * r(pi, pj);
+      };
+      add(P.w11(fi - 1, fj - 1), fi - 1, fj - 1);
+      add(P.w10(fi - 1, fj), fi - 1, fj);
+      add(P.w10(fi - 1, fj + 1), fi - 1, fj + 1);
+      for (int pi = fi; pi <= fi + 1; ++pi) {
+        add(P.w01(pi, fj - 1), pi, fj - 1);
+        add(P.w00(pi, fj), pi, fj);
+        add(P.w00(pi, fj + 1), pi, fj + 1);
+      }
+      bc(I, J) = sum;
+      xc(I, J) = 0.0;
+      return;
+    }
     int bs[3];
     for (int t = 0; t < 3; ++t) {
       const int pj = fj - 1 + t;
@@ -854,8 +902,17 @@ struct ProlongCorrection {
   int nx = 0, ny = 0, cx = 2, cy = 2;
   bool overwrite = false;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    // prolonged() with the row's coarse neighbours found once
+    int il, ih;
+    coarse_neighbours(i, nx, cx, il, ih);
     for (int j = 0; j < ny; ++j) {
-      const double e = scale * prolonged(P, xc, nx, ny, cx, cy, i, j);
+      int jl, jh;
+      coarse_neighbours(j, ny, cy, jl, jh);
+      double p = P.w00(i, j) * xc(il, jl);
+      if (ih != il) p += P.w10(i, j) * xc(ih, jl);
+      if (jh != jl) p += P.w01(i, j) * xc(il, jh);
+      if (ih != il && jh != jl) p += P.w11(i, j) * xc(ih, jh);
+      const double e = scale * p;
       x(i, j) = overwrite ? e : x(i, j) + e;
     }
   }
@@ -880,12 +937,11 @@ struct KrylovMatVec {
   int nx = 0, ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
     double sw = 0.0, syy = 0.0;
-    for (int j = 0; j < ny; ++j) {
-      const double v = apply_operator<false>(A, x, nx, ny, i, j);
+    apply_operator_row<false>(A, x, nx, ny, i, [&](const int j, const double v) {
       y(i, j) = v;
       sw += w(i, j) * v;
       syy += v * v;
-    }
+    });
     pw(i) = sw;
     pyy(i) = syy;
   }
