@@ -50,7 +50,10 @@ struct NodeRows {
   F f;
   int ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
-    for (int j = 0; j < ny; ++j) f(i, j);
+    // A local copy: the compiler may keep its View pointers and strides in registers across
+    // the row (stores through the Views cannot reach it), instead of reloading them per node.
+    const F g = f;
+    for (int j = 0; j < ny; ++j) g(i, j);
   }
 };
 
