@@ -76,7 +76,11 @@ struct NodeRowsReduce {
   F f;
   int ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i, T& v) const {
-    for (int j = 0; j < ny; ++j) f(i, j, v);
+    // local copies of the functor and the value, as in NodeRows (same operations in order)
+    const F g = f;
+    T w = v;
+    for (int j = 0; j < ny; ++j) g(i, j, w);
+    v = w;
   }
 };
 
