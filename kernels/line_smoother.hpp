@@ -354,7 +354,10 @@ struct ZebraLineSweep {
     };
     double xk[MaxBlock];
     if constexpr (Packed) {
+      // The lines of the block are disjoint: each iteration over m reads and writes only its
+      // own line's entries (and reads the neighbouring lines of the other colour).
       const bool hi0 = n > 1;
+      LIFTOFF_INDEPENDENT_ITERATIONS
       for (int m = 0; m < nb; ++m) {
         const long p = m * step, c = m * cm;
         xk[m] = d(p, c, false, hi0) * ap[c];
@@ -363,6 +366,7 @@ struct ZebraLineSweep {
       for (int k = 1; k < n; ++k) {
         const long pk = k * s, ck = k * cs;
         const bool hi = k + 1 < n;
+        LIFTOFF_INDEPENDENT_ITERATIONS
         for (int m = 0; m < nb; ++m) {
           const long p = pk + m * step, c = ck + m * cm;
           const double ak = -alo[c];
@@ -372,6 +376,7 @@ struct ZebraLineSweep {
       }
       for (int k = n - 2; k >= 0; --k) {
         const long pk = k * s, ck = k * cs;
+        LIFTOFF_INDEPENDENT_ITERATIONS
         for (int m = 0; m < nb; ++m) {
           const long p = pk + m * step, c = ck + m * cm;
           xk[m] = xv[p] - ahi[c] * xk[m];

@@ -97,6 +97,15 @@ void reduce_nodes(const std::string& label, int nx, int ny, const F& f, Result&&
     Kokkos::parallel_reduce(label, MDPolicy2D({0, 0}, {nx, ny}), f, std::forward<Result>(result));
 }
 
+/// Before a loop whose iterations touch disjoint memory (the lines of a line block): lets GCC
+/// vectorise it without the run-time overlap checks it would otherwise emit (for a block of 4-16
+/// lines those checks cost as much as the work). Nothing for other compilers.
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__CUDACC__) && !defined(__INTEL_COMPILER)
+#define LIFTOFF_INDEPENDENT_ITERATIONS _Pragma("GCC ivdep")
+#else
+#define LIFTOFF_INDEPENDENT_ITERATIONS
+#endif
+
 // Kokkos 3.4 keeps its math functions in Kokkos::Experimental; 3.7+ in Kokkos::.
 namespace kmath {
 #if KOKKOS_VERSION >= 30700
