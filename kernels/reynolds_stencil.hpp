@@ -169,37 +169,55 @@ struct ReynoldsFaceFluxes {
     return true;
   }
 
-  /// The two faces of index (i, j) for scheme code Scheme and flow-factor kind Kind (which
-  /// must be `scheme` and `ff.kind`): launch ReynoldsFaceFluxesFor<Scheme, Kind>.
+  /// x-face (i, j), 1 <= i < nx, j < ny, for scheme code Scheme and flow-factor kind Kind
+  /// (which must be `scheme` and `ff.kind`).
+  template <int Scheme, int Kind>
+  KOKKOS_FORCEINLINE_FUNCTION void x_face(const int i, const int j) const {
+    double J, dL, dR;
+    const double h = h_xf(i, j);
+    double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
+    const bool spread = extremes && two_point(h, lo_x(i, j), hi_x(i, j), Hlo, Hhi, w_hi);
+    reynolds_face_flux<Scheme, Kind>(ff, newton, P(i - 1, j), P(i, j), h * inv_hm, lam_x(i, j),
+                                     len_x(i, j), geo_x(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
+    Jx(i, j) = J;
+    if (derivatives) {
+      dLx(i, j) = dL;
+      dRx(i, j) = dR;
+    }
+  }
+
+  /// y-face (i, j), i < nx, 1 <= j < ny (as x_face).
+  template <int Scheme, int Kind>
+  KOKKOS_FORCEINLINE_FUNCTION void y_face(const int i, const int j) const {
+    double J, dL, dR;
+    const double h = h_yf(i, j);
+    double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
+    const bool spread = extremes && two_point(h, lo_y(i, j), hi_y(i, j), Hlo, Hhi, w_hi);
+    reynolds_face_flux<Scheme, Kind>(ff, newton, P(i, j - 1), P(i, j), h * inv_hm, lam_y(i, j),
+                                     len_y(i, j), geo_y(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
+    Jy(i, j) = J;
+    if (derivatives) {
+      dLy(i, j) = dL;
+      dRy(i, j) = dR;
+    }
+  }
+
+  /// The two faces of index (i, j) (those that exist).
   template <int Scheme, int Kind>
   KOKKOS_FORCEINLINE_FUNCTION void faces(const int i, const int j) const {
-    double J, dL, dR;
-    if (i >= 1 && i < nx && j < ny) {
-      const double h = h_xf(i, j);
-      double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-      const bool spread = extremes && two_point(h, lo_x(i, j), hi_x(i, j), Hlo, Hhi, w_hi);
-      reynolds_face_flux<Scheme, Kind>(ff, newton, P(i - 1, j), P(i, j), h * inv_hm, lam_x(i, j),
-                                       len_x(i, j), geo_x(i, j), J, dL, dR, spread, Hlo, Hhi,
-                                       w_hi);
-      Jx(i, j) = J;
-      if (derivatives) {
-        dLx(i, j) = dL;
-        dRx(i, j) = dR;
-      }
-    }
-    if (j >= 1 && j < ny && i < nx) {
-      const double h = h_yf(i, j);
-      double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-      const bool spread = extremes && two_point(h, lo_y(i, j), hi_y(i, j), Hlo, Hhi, w_hi);
-      reynolds_face_flux<Scheme, Kind>(ff, newton, P(i, j - 1), P(i, j), h * inv_hm, lam_y(i, j),
-                                       len_y(i, j), geo_y(i, j), J, dL, dR, spread, Hlo, Hhi,
-                                       w_hi);
-      Jy(i, j) = J;
-      if (derivatives) {
-        dLy(i, j) = dL;
-        dRy(i, j) = dR;
-      }
-    }
+    if (i >= 1 && i < nx && j < ny) x_face<Scheme, Kind>(i, j);
+    if (j >= 1 && j < ny && i < nx) y_face<Scheme, Kind>(i, j);
+  }
+
+  /// The faces of index (i, j), j = 0 .. ny: the row's x-faces, then its y-faces (each face is
+  /// written once, so the order does not matter). Two short loops instead of one with both
+  /// faces in its body: fewer live values per loop.
+  template <int Scheme, int Kind>
+  KOKKOS_FORCEINLINE_FUNCTION void face_row(const int i) const {
+    if (i >= 1 && i < nx)
+      for (int j = 0; j < ny; ++j) x_face<Scheme, Kind>(i, j);
+    if (i < nx)
+      for (int j = 1; j < ny; ++j) y_face<Scheme, Kind>(i, j);
   }
 };
 
@@ -210,6 +228,10 @@ struct ReynoldsFaceFluxesFor {
   ReynoldsFaceFluxes f;
   KOKKOS_FORCEINLINE_FUNCTION void operator()(const int i, const int j) const {
     f.faces<Scheme, Kind>(i, j);
+  }
+  /// Row i whole (for_nodes on host backends; `n` = the range's ny + 1, unused).
+  KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const {
+    f.face_row<Scheme, Kind>(i);
   }
 };
 
@@ -261,6 +283,41 @@ struct ReynoldsAssemble {
     aN(i, j) = an;
     aS(i, j) = as;
     b(i, j) = -res;
+  }
+
+  /// operator() at a node with all four faces and no Dirichlet condition (0 < i < nx - 1,
+  /// 0 < j < ny - 1): the same operations in the same order without the tests.
+  KOKKOS_FORCEINLINE_FUNCTION void interior(const int i, const int j) const {
+    double res = Jx(i + 1, j) - Jx(i, j);
+    res += Jy(i, j + 1);
+    res -= Jy(i, j);
+    const double Hc = sq0 != 0.0 ? h_cv(i, j) * inv_hm : 0.0;
+    if (sq0 != 0.0) res += sq0 * area(i, j) * Hc * P(i, j) - sold(i, j);
+    R(i, j) = res;
+    if (!assemble) return;
+    double ap = dLx(i + 1, j) - dRx(i, j);
+    ap += dLy(i, j + 1);
+    const double an = -dRy(i, j + 1);
+    ap -= dRy(i, j);
+    const double as = dLy(i, j);
+    if (sq0 != 0.0) ap += sq0 * area(i, j) * Hc;
+    aP(i, j) = ap;
+    aE(i, j) = -dRx(i + 1, j);
+    aW(i, j) = dLx(i, j);
+    aN(i, j) = an;
+    aS(i, j) = as;
+    b(i, j) = -res;
+  }
+
+  /// Row i whole (for_nodes on host backends): its interior nodes through interior().
+  KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const {
+    if (i == 0 || i == nx - 1 || ny < 3) {
+      for (int j = 0; j < ny; ++j) (*this)(i, j);
+      return;
+    }
+    (*this)(i, 0);
+    for (int j = 1; j + 1 < ny; ++j) interior(i, j);
+    (*this)(i, ny - 1);
   }
 };
 

@@ -44,7 +44,15 @@ constexpr int kLineBlockContiguous = kHostMemory ? 4 : 1;
 using RangePolicy = Kokkos::RangePolicy<ExecSpace>;
 using MDPolicy2D = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>>;
 
-/// One work item per i running f(i, j) for j = 0 .. ny - 1 (see for_nodes).
+/// Whether F has a member row(i, ny) running f(i, j) for the whole row (in any order).
+template <class F, class = void>
+struct HasRowMember : std::false_type {};
+template <class F>
+struct HasRowMember<F, std::void_t<decltype(std::declval<const F&>().row(0, 0))>>
+    : std::true_type {};
+
+/// One work item per i running f(i, j) for j = 0 .. ny - 1 (see for_nodes), or f.row(i, ny)
+/// where F has one.
 template <class F>
 struct NodeRows {
   F f;
@@ -53,12 +61,16 @@ struct NodeRows {
     // A local copy: the compiler may keep its View pointers and strides in registers across
     // the row (stores through the Views cannot reach it), instead of reloading them per node.
     const F g = f;
-    for (int j = 0; j < ny; ++j) g(i, j);
+    if constexpr (HasRowMember<F>::value)
+      g.row(i, ny);
+    else
+      for (int j = 0; j < ny; ++j) g(i, j);
   }
 };
 
 /// parallel_for of f(i, j) over an nx x ny range of nodes or faces, for functors whose (i, j)
-/// results do not depend on each other. Host backends take one work item per i with j
+/// results do not depend on each other (f.row(i, ny), where F has it, must do the same as
+/// f(i, j) for every j). Host backends take one work item per i with j
 /// innermost (contiguous in LayoutRight, and the functor's Views are read once per row instead
 /// of once per node: MDRange calls the functor through a tile loop); device backends an
 /// MDRange over both. Same results either way.
