@@ -843,28 +843,47 @@ struct RestrictResidual {
   int nx = 0, ny = 0, cx = 2, cy = 2;
   // Sum over the fine neighbourhood in the order pi, then pj, of w r with w =
   // prolongation_weight (the slots found once per fine row and column).
-  KOKKOS_FORCEINLINE_FUNCTION void operator()(const int I, const int J) const {
-    const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
-    if (cx == 2 && cy == 2 && I >= 1 && 2 * I + 1 <= nx - 2 && J >= 1 && 2 * J + 1 <= ny - 2) {
-      // Interior of standard coarsening: fine rows 2I - 1, 2I, 2I + 1 see I as their upper,
-      // own and lower coarse neighbour (slots 1, 0, 0), likewise the columns: the loop below
-      // with the slots written out (same terms, same order).
-      double sum = 0.0;
-      auto add = [&](const double w, const int pi, const int pj) {
-        if (w != 0.0) sum += w * r(pi, pj);
-      };
-      add(P.w11(fi - 1, fj - 1), fi - 1, fj - 1);
-      add(P.w10(fi - 1, fj), fi - 1, fj);
-      add(P.w10(fi - 1, fj + 1), fi - 1, fj + 1);
-      for (int pi = fi; pi <= fi + 1; ++pi) {
-        add(P.w01(pi, fj - 1), pi, fj - 1);
-        add(P.w00(pi, fj), pi, fj);
-        add(P.w00(pi, fj + 1), pi, fj + 1);
-      }
-      bc(I, J) = sum;
-      xc(I, J) = 0.0;
+  /// Coarse node (I, J) in the interior of standard coarsening (cx = cy = 2, I >= 1,
+  /// 2 I + 1 <= nx - 2, likewise J): fine rows 2I - 1, 2I, 2I + 1 see I as their upper, own and
+  /// lower coarse neighbour (slots 1, 0, 0), likewise the columns: operator()'s loop with the
+  /// slots written out (same terms, same order).
+  KOKKOS_FORCEINLINE_FUNCTION void interior(const int I, const int J) const {
+    const int fi = 2 * I, fj = 2 * J;
+    double sum = 0.0;
+    auto add = [&](const double w, const int pi, const int pj) {
+      if (w != 0.0) sum += w * r(pi, pj);
+    };
+    add(P.w11(fi - 1, fj - 1), fi - 1, fj - 1);
+    add(P.w10(fi - 1, fj), fi - 1, fj);
+    add(P.w10(fi - 1, fj + 1), fi - 1, fj + 1);
+    for (int pi = fi; pi <= fi + 1; ++pi) {
+      add(P.w01(pi, fj - 1), pi, fj - 1);
+      add(P.w00(pi, fj), pi, fj);
+      add(P.w00(pi, fj + 1), pi, fj + 1);
+    }
+    bc(I, J) = sum;
+    xc(I, J) = 0.0;
+  }
+
+  /// Coarse row I whole (for_nodes on host backends; nJ coarse columns).
+  KOKKOS_FORCEINLINE_FUNCTION void row(const int I, const int nJ) const {
+    if (!(cx == 2 && cy == 2 && I >= 1 && 2 * I + 1 <= nx - 2)) {
+      for (int J = 0; J < nJ; ++J) (*this)(I, J);
       return;
     }
+    const int J1 = (ny - 3) / 2;  // last interior column: 2 J + 1 <= ny - 2
+    int J = 0;
+    for (; J < 1 && J < nJ; ++J) (*this)(I, J);
+    for (; J <= J1 && J < nJ; ++J) interior(I, J);
+    for (; J < nJ; ++J) (*this)(I, J);
+  }
+
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(const int I, const int J) const {
+    if (cx == 2 && cy == 2 && I >= 1 && 2 * I + 1 <= nx - 2 && J >= 1 && 2 * J + 1 <= ny - 2) {
+      interior(I, J);
+      return;
+    }
+    const int fi = fine_of_coarse(I, nx, cx), fj = fine_of_coarse(J, ny, cy);
     int bs[3];
     for (int t = 0; t < 3; ++t) {
       const int pj = fj - 1 + t;
@@ -906,8 +925,13 @@ struct ProlongCorrection {
   double scale = 1.0;
   int nx = 0, ny = 0, cx = 2, cy = 2;
   bool overwrite = false;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
-    // prolonged() with the row's coarse neighbours found once
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    const double e = scale * prolonged(P, xc, nx, ny, cx, cy, i, j);
+    x(i, j) = overwrite ? e : x(i, j) + e;
+  }
+  /// Row i whole (for_nodes on host backends): prolonged() with the row's coarse neighbours
+  /// found once.
+  KOKKOS_INLINE_FUNCTION void row(const int i, const int) const {
     int il, ih;
     coarse_neighbours(i, nx, cx, il, ih);
     for (int j = 0; j < ny; ++j) {

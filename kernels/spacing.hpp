@@ -36,6 +36,25 @@ struct SpacingFunctor {
     }
     if (i < nx) h_yface(i, j) = plane(centre_x(i), face_y(j)) + recess_yface(i, j);
   }
+  /// Row i whole (for_nodes on host backends): the plane's x part, h_te + pitch (L - x), taken
+  /// once per row; plane() adds the same two terms in the same order, so the bits agree.
+  KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const {
+    const ReferencePlane& q = plane;
+    const double ax = q.fly_height_m + q.pitch_rad * (q.length_m - face_x(i));
+    if (i < nx) {
+      const double ac = q.fly_height_m + q.pitch_rad * (q.length_m - centre_x(i));
+      for (int j = 0; j < ny; ++j) {
+        const double ry = q.roll_rad * (centre_y(j) - q.half_width_m);
+        h_xface(i, j) = (ax - ry) + recess_xface(i, j);
+        h_cv(i, j) = (ac - ry) + recess_cv(i, j);
+      }
+      for (int j = 0; j <= ny; ++j)
+        h_yface(i, j) = (ac - q.roll_rad * (face_y(j) - q.half_width_m)) + recess_yface(i, j);
+    } else {
+      for (int j = 0; j < ny; ++j)
+        h_xface(i, j) = (ax - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_xface(i, j);
+    }
+  }
 };
 
 }  // namespace liftoff

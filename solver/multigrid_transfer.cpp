@@ -59,7 +59,7 @@ void Multigrid::prolong(int l, double scale, bool overwrite) {
   const Level& c = levels_[l + 1];
   ProlongCorrection op{overwrite ? f.work : f.x, c.x, f.P, scale, f.nx, f.ny, f.cx, f.cy,
                        overwrite};
-  Kokkos::parallel_for("liftoff::Multigrid::prolong", RangePolicy(0, f.nx), op);
+  for_nodes("liftoff::Multigrid::prolong", f.nx, f.ny, op);
 }
 
 // Adds the (scaled) coarse correction of level l+1 to x on level l.
