@@ -483,27 +483,29 @@ struct ZebraRelaxSerial {
   }
 };
 
-/// q = A e (the operator without its right-hand side) at node (i, j).
-template <bool Nine>
+/// q = A e (the operator without its right-hand side) at node (i, j). Interior: the node is
+/// known to have all eight neighbours, so the tests fold away (the same sums otherwise).
+template <bool Nine, bool Interior = false>
 KOKKOS_INLINE_FUNCTION double apply_operator(const StencilFields& A, const View2D& e, int nx,
                                              int ny, int i, int j) {
+  const bool w = Interior || i > 0, east = Interior || i + 1 < nx;
+  const bool s = Interior || j > 0, n = Interior || j + 1 < ny;
   double q = A.aP(i, j) * e(i, j);
-  if (i > 0) q -= A.aW(i, j) * e(i - 1, j);
-  if (i + 1 < nx) q -= A.aE(i, j) * e(i + 1, j);
-  if (j > 0) q -= A.aS(i, j) * e(i, j - 1);
-  if (j + 1 < ny) q -= A.aN(i, j) * e(i, j + 1);
+  if (w) q -= A.aW(i, j) * e(i - 1, j);
+  if (east) q -= A.aE(i, j) * e(i + 1, j);
+  if (s) q -= A.aS(i, j) * e(i, j - 1);
+  if (n) q -= A.aN(i, j) * e(i, j + 1);
   if constexpr (Nine) {
-    if (i > 0 && j > 0) q -= A.aSW(i, j) * e(i - 1, j - 1);
-    if (i + 1 < nx && j > 0) q -= A.aSE(i, j) * e(i + 1, j - 1);
-    if (i > 0 && j + 1 < ny) q -= A.aNW(i, j) * e(i - 1, j + 1);
-    if (i + 1 < nx && j + 1 < ny) q -= A.aNE(i, j) * e(i + 1, j + 1);
+    if (w && s) q -= A.aSW(i, j) * e(i - 1, j - 1);
+    if (east && s) q -= A.aSE(i, j) * e(i + 1, j - 1);
+    if (w && n) q -= A.aNW(i, j) * e(i - 1, j + 1);
+    if (east && n) q -= A.aNE(i, j) * e(i + 1, j + 1);
   }
   return q;
 }
 
 /// apply_operator along row i for j = 0 .. ny - 1, calling f(j, q): the same sums in the same
-/// order, with the neighbour tests taken once per row for its interior nodes (every neighbour
-/// present) instead of once per node.
+/// order, with the neighbour tests taken once per row for its interior nodes.
 template <bool Nine, class F>
 KOKKOS_FORCEINLINE_FUNCTION void apply_operator_row(const StencilFields& A, const View2D& e,
                                                     int nx, int ny, int i, const F& f) {
@@ -512,20 +514,7 @@ KOKKOS_FORCEINLINE_FUNCTION void apply_operator_row(const StencilFields& A, cons
     return;
   }
   f(0, apply_operator<Nine>(A, e, nx, ny, i, 0));
-  for (int j = 1; j + 1 < ny; ++j) {
-    double q = A.aP(i, j) * e(i, j);
-    q -= A.aW(i, j) * e(i - 1, j);
-    q -= A.aE(i, j) * e(i + 1, j);
-    q -= A.aS(i, j) * e(i, j - 1);
-    q -= A.aN(i, j) * e(i, j + 1);
-    if constexpr (Nine) {
-      q -= A.aSW(i, j) * e(i - 1, j - 1);
-      q -= A.aSE(i, j) * e(i + 1, j - 1);
-      q -= A.aNW(i, j) * e(i - 1, j + 1);
-      q -= A.aNE(i, j) * e(i + 1, j + 1);
-    }
-    f(j, q);
-  }
+  for (int j = 1; j + 1 < ny; ++j) f(j, apply_operator<Nine, true>(A, e, nx, ny, i, j));
   f(ny - 1, apply_operator<Nine>(A, e, nx, ny, i, ny - 1));
 }
 

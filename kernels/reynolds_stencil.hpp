@@ -169,44 +169,35 @@ struct ReynoldsFaceFluxes {
     return true;
   }
 
-  /// x-face (i, j), 1 <= i < nx, j < ny, for scheme code Scheme and flow-factor kind Kind
-  /// (which must be `scheme` and `ff.kind`).
-  template <int Scheme, int Kind>
-  KOKKOS_FORCEINLINE_FUNCTION void x_face(const int i, const int j) const {
+  /// Face (i, j) for scheme code Scheme and flow-factor kind Kind (which must be `scheme` and
+  /// `ff.kind`): Dir 0 the x-face between nodes (i - 1, j) and (i, j) (1 <= i < nx, j < ny),
+  /// Dir 1 the y-face between (i, j - 1) and (i, j) (i < nx, 1 <= j < ny).
+  template <int Scheme, int Kind, int Dir>
+  KOKKOS_FORCEINLINE_FUNCTION void face(const int i, const int j) const {
+    constexpr bool xf = Dir == 0;
     double J, dL, dR;
-    const double h = h_xf(i, j);
+    const double h = xf ? h_xf(i, j) : h_yf(i, j);
     double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-    const bool spread = extremes && two_point(h, lo_x(i, j), hi_x(i, j), Hlo, Hhi, w_hi);
-    reynolds_face_flux<Scheme, Kind>(ff, newton, P(i - 1, j), P(i, j), h * inv_hm, lam_x(i, j),
-                                     len_x(i, j), geo_x(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
-    Jx(i, j) = J;
+    const bool spread =
+        extremes && two_point(h, xf ? lo_x(i, j) : lo_y(i, j), xf ? hi_x(i, j) : hi_y(i, j), Hlo,
+                              Hhi, w_hi);
+    const double PL = xf ? P(i - 1, j) : P(i, j - 1);
+    reynolds_face_flux<Scheme, Kind>(ff, newton, PL, P(i, j), h * inv_hm,
+                                     xf ? lam_x(i, j) : lam_y(i, j), xf ? len_x(i, j) : len_y(i, j),
+                                     xf ? geo_x(i, j) : geo_y(i, j), J, dL, dR, spread, Hlo, Hhi,
+                                     w_hi);
+    (xf ? Jx : Jy)(i, j) = J;
     if (derivatives) {
-      dLx(i, j) = dL;
-      dRx(i, j) = dR;
-    }
-  }
-
-  /// y-face (i, j), i < nx, 1 <= j < ny (as x_face).
-  template <int Scheme, int Kind>
-  KOKKOS_FORCEINLINE_FUNCTION void y_face(const int i, const int j) const {
-    double J, dL, dR;
-    const double h = h_yf(i, j);
-    double Hlo = 0.0, Hhi = 0.0, w_hi = 0.5;
-    const bool spread = extremes && two_point(h, lo_y(i, j), hi_y(i, j), Hlo, Hhi, w_hi);
-    reynolds_face_flux<Scheme, Kind>(ff, newton, P(i, j - 1), P(i, j), h * inv_hm, lam_y(i, j),
-                                     len_y(i, j), geo_y(i, j), J, dL, dR, spread, Hlo, Hhi, w_hi);
-    Jy(i, j) = J;
-    if (derivatives) {
-      dLy(i, j) = dL;
-      dRy(i, j) = dR;
+      (xf ? dLx : dLy)(i, j) = dL;
+      (xf ? dRx : dRy)(i, j) = dR;
     }
   }
 
   /// The two faces of index (i, j) (those that exist).
   template <int Scheme, int Kind>
   KOKKOS_FORCEINLINE_FUNCTION void faces(const int i, const int j) const {
-    if (i >= 1 && i < nx && j < ny) x_face<Scheme, Kind>(i, j);
-    if (j >= 1 && j < ny && i < nx) y_face<Scheme, Kind>(i, j);
+    if (i >= 1 && i < nx && j < ny) face<Scheme, Kind, 0>(i, j);
+    if (j >= 1 && j < ny && i < nx) face<Scheme, Kind, 1>(i, j);
   }
 
   /// The faces of index (i, j), j = 0 .. ny: the row's x-faces, then its y-faces (each face is
@@ -215,9 +206,9 @@ struct ReynoldsFaceFluxes {
   template <int Scheme, int Kind>
   KOKKOS_FORCEINLINE_FUNCTION void face_row(const int i) const {
     if (i >= 1 && i < nx)
-      for (int j = 0; j < ny; ++j) x_face<Scheme, Kind>(i, j);
+      for (int j = 0; j < ny; ++j) face<Scheme, Kind, 0>(i, j);
     if (i < nx)
-      for (int j = 1; j < ny; ++j) y_face<Scheme, Kind>(i, j);
+      for (int j = 1; j < ny; ++j) face<Scheme, Kind, 1>(i, j);
   }
 };
 
@@ -259,20 +250,28 @@ struct ReynoldsAssemble {
       }
       return;
     }
+    node<false>(i, j);
+  }
+
+  /// A node without a Dirichlet condition. Interior: known to have all four faces (0 < i <
+  /// nx - 1, 0 < j < ny - 1), so the face tests fold away (the same operations otherwise).
+  template <bool Interior>
+  KOKKOS_FORCEINLINE_FUNCTION void node(const int i, const int j) const {
+    const bool north = Interior || j + 1 < ny, south = Interior || j > 0;
     // east face (x-face i+1): flux from P to E, outward; west face (x-face i): inward
     double res = Jx(i + 1, j) - Jx(i, j);
-    if (j + 1 < ny) res += Jy(i, j + 1);  // north face (y-face j+1)
-    if (j > 0) res -= Jy(i, j);           // south face (y-face j)
+    if (north) res += Jy(i, j + 1);  // north face (y-face j+1)
+    if (south) res -= Jy(i, j);      // south face (y-face j)
     const double Hc = sq0 != 0.0 ? h_cv(i, j) * inv_hm : 0.0;
     if (sq0 != 0.0) res += sq0 * area(i, j) * Hc * P(i, j) - sold(i, j);
     R(i, j) = res;
     if (!assemble) return;
     double ap = dLx(i + 1, j) - dRx(i, j), an = 0.0, as = 0.0;
-    if (j + 1 < ny) {
+    if (north) {
       ap += dLy(i, j + 1);
       an = -dRy(i, j + 1);
     }
-    if (j > 0) {
+    if (south) {
       ap -= dRy(i, j);
       as = dLy(i, j);
     }
@@ -285,38 +284,14 @@ struct ReynoldsAssemble {
     b(i, j) = -res;
   }
 
-  /// operator() at a node with all four faces and no Dirichlet condition (0 < i < nx - 1,
-  /// 0 < j < ny - 1): the same operations in the same order without the tests.
-  KOKKOS_FORCEINLINE_FUNCTION void interior(const int i, const int j) const {
-    double res = Jx(i + 1, j) - Jx(i, j);
-    res += Jy(i, j + 1);
-    res -= Jy(i, j);
-    const double Hc = sq0 != 0.0 ? h_cv(i, j) * inv_hm : 0.0;
-    if (sq0 != 0.0) res += sq0 * area(i, j) * Hc * P(i, j) - sold(i, j);
-    R(i, j) = res;
-    if (!assemble) return;
-    double ap = dLx(i + 1, j) - dRx(i, j);
-    ap += dLy(i, j + 1);
-    const double an = -dRy(i, j + 1);
-    ap -= dRy(i, j);
-    const double as = dLy(i, j);
-    if (sq0 != 0.0) ap += sq0 * area(i, j) * Hc;
-    aP(i, j) = ap;
-    aE(i, j) = -dRx(i + 1, j);
-    aW(i, j) = dLx(i, j);
-    aN(i, j) = an;
-    aS(i, j) = as;
-    b(i, j) = -res;
-  }
-
-  /// Row i whole (for_nodes on host backends): its interior nodes through interior().
+  /// Row i whole (for_nodes on host backends): its interior nodes through node<true>.
   KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const {
     if (i == 0 || i == nx - 1 || ny < 3) {
       for (int j = 0; j < ny; ++j) (*this)(i, j);
       return;
     }
     (*this)(i, 0);
-    for (int j = 1; j + 1 < ny; ++j) interior(i, j);
+    for (int j = 1; j + 1 < ny; ++j) node<true>(i, j);
     (*this)(i, ny - 1);
   }
 };
