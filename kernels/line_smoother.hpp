@@ -147,16 +147,20 @@ struct LineFactor {
       ap_hi = A.aNE.data() + base;
     }
     double gam[MaxBlock];
-    bool ok[MaxBlock];
-    for (int k = 0; k < n; ++k) {
+    // 1 where a pivot of line m was zero or not finite: a double like the rest of the step, so
+    // that GCC vectorises the loops over the block's lines
+    double bad[MaxBlock];
+    auto step_k = [&](const int k, const bool first) {
       const bool hi = k + 1 < n;
+      LIFTOFF_INDEPENDENT_ITERATIONS  // each m: its own line's entries
       for (int m = 0; m < nb; ++m) {
         const long p = k * s + m * step;
         double* const c = c0 + static_cast<long>(k) * block + m;
         const double ak = -alo[p];
-        const double pivot = k == 0 ? ap[p] : ap[p] - ak * gam[m];
-        const bool good = kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
-        ok[m] = k == 0 ? good : ok[m] && good;
+        const double pivot = first ? ap[p] : ap[p] - ak * gam[m];
+        const double size = kmath::fabs(pivot);  // NaN fails both tests below, inf the second
+        const bool good = size > 0.0 && size <= 1.7976931348623157e308;  // DBL_MAX
+        bad[m] = good ? (first ? 0.0 : bad[m]) : 1.0;
         const double inv = 1.0 / pivot;
         gam[m] = hi ? -ahi[p] * inv : 0.0;
         c[kPackInvPivot * ps] = inv;
@@ -171,10 +175,12 @@ struct LineFactor {
           c[kPackPlusHi * ps] = ap_hi[p];
         }
       }
-    }
-    for (int m = 0; m < nb; ++m) {
+    };
+    if (n > 0) step_k(0, true);
+    for (int k = 1; k < n; ++k) step_k(k, false);
+    for (int m = 0; m < nb && n > 0; ++m) {
       const int line = 2 * (k0 + m) + colour;
-      if (n > 0 && !ok[m] && line + 1 > bad_line) bad_line = line + 1;
+      if (bad[m] != 0.0 && line + 1 > bad_line) bad_line = line + 1;
     }
   }
 };
