@@ -462,6 +462,9 @@ struct ZebraRelaxSerial {
   View2D pack[2];                 ///< per direction: the level's pack, or empty (lines alone)
   int block[2] = {1, 1};          ///< per direction: the pack's block
   long pack_colour1[2] = {0, 0};  ///< per direction: colour 1's offset in the pack
+  /// per direction and colour: LineFactor's reduction for the pack's lines (their pivots are
+  /// not checked again here), <= 0 for none
+  int pack_bad[2][2] = {{0, 0}, {0, 0}};
   KOKKOS_INLINE_FUNCTION void operator()(const int, int& failure) const {
     for (int sweep = 0; sweep < sweeps; ++sweep)
       for (int direction = 0; direction < 2; ++direction)
@@ -475,6 +478,7 @@ struct ZebraRelaxSerial {
                 colour == 0 ? 0 : pack_colour1[direction]};
             const int items = (count + b - 1) / b;  // zebra_line_blocks
             for (int k = 0; k < items; ++k) op(k, bad_line);
+            if (pack_bad[direction][colour] > bad_line) bad_line = pack_bad[direction][colour];
           } else {
             const ZebraLineSweep<Nine, 1> op{A,     x, work,  nx,       ny, direction,
                                              colour, 1, count, View2D(), 0};

@@ -99,6 +99,10 @@ class Multigrid {
     /// level's operator is, and the offset of colour 1 in it. Empty otherwise.
     View2D pack[2];
     long pack_colour1[2] = {0, 0};
+    /// Per direction and colour: 1 + the largest line whose factorisation met a zero or
+    /// non-finite pivot, 0 for none. Reported when a sweep reaches that colour, as the sweeps
+    /// of unpacked lines report theirs.
+    int pack_bad[2][2] = {{0, 0}, {0, 0}};
     StencilFields A;     ///< level 0: the caller's five-point system; coarse: nine-point, owned
     View2D x, r, work, mask;
     ProlongationWeights P;  ///< from the next coarser level to this one (not on the coarsest)
@@ -116,10 +120,10 @@ class Multigrid {
   // relaxation (multigrid_relax.cpp)
   void relax(int l, int sweeps);
   void sweep_direction(int l, int direction);
-  /// Factors level l's blocked lines into its packs (LineFactor); throws on a zero pivot.
+  /// Factors level l's blocked lines into its packs (LineFactor) and records their failed
+  /// pivots (Level::pack_bad).
   void pack_lines(int l);
-  /// factoring: found by pack_lines (before cycle cycle_index_ + 1), else in a sweep.
-  [[noreturn]] void throw_zero_pivot(int l, int direction, int line, bool factoring = false) const;
+  [[noreturn]] void throw_zero_pivot(int l, int direction, int line) const;
   // transfer (multigrid_transfer.cpp)
   void coarse_operator(int l);
   void restrict_residual(int l);

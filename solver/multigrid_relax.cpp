@@ -64,7 +64,7 @@ void Multigrid::pack_lines(int l) {
                                         lev.line_block[d], offset)
                  : factor_colour<true>(lev.A, lev.pack[d], lev.nx, lev.ny, d, colour,
                                        lev.line_block[d], offset);
-      if (bad_line > 0) throw_zero_pivot(l, d, bad_line - 1, true);
+      lev.pack_bad[d][colour] = bad_line > 0 ? bad_line : 0;
     }
   }
 }
@@ -75,24 +75,24 @@ void Multigrid::sweep_direction(int l, int direction) {
   const View2D& pack = lev.pack[direction];
   for (int colour = 0; colour < 2; ++colour) {
     const long offset = colour == 0 ? 0 : lev.pack_colour1[direction];
-    const int bad_line =
+    int bad_line =
         l == 0 ? sweep_colour<false>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour,
                                      block, pack, offset)
                : sweep_colour<true>(lev.A, lev.x, lev.work, lev.nx, lev.ny, direction, colour,
                                     block, pack, offset);
+    // the packed lines' pivots were checked when they were factored
+    if (pack.data() != nullptr && lev.pack_bad[direction][colour] > bad_line)
+      bad_line = lev.pack_bad[direction][colour];
     if (bad_line > 0) throw_zero_pivot(l, direction, bad_line - 1);  // Max starts from INT_MIN
   }
 }
 
-void Multigrid::throw_zero_pivot(int l, int direction, int line, bool factoring) const {
+void Multigrid::throw_zero_pivot(int l, int direction, int line) const {
   const Level& lev = levels_[l];
   throw Error("Multigrid: zero pivot in the tridiagonal solve of " +
               std::string(direction == 0 ? "x-line j = " : "y-line i = ") + std::to_string(line) +
               " on level " + std::to_string(l) + " (" + std::to_string(lev.nx) + " x " +
-              std::to_string(lev.ny) + ") " +
-              (factoring ? "found when the level's lines were factored before cycle " +
-                               std::to_string(cycle_index_ + 1)
-                         : "in cycle " + std::to_string(cycle_index_)));
+              std::to_string(lev.ny) + ") in cycle " + std::to_string(cycle_index_));
 }
 
 void Multigrid::relax(int l, int sweeps) {
@@ -112,6 +112,7 @@ void Multigrid::relax(int l, int sweeps) {
         op.pack[d] = lev.pack[d];
         op.block[d] = lev.line_block[d];
         op.pack_colour1[d] = lev.pack_colour1[d];
+        for (int c = 0; c < 2; ++c) op.pack_bad[d][c] = lev.pack_bad[d][c];
       }
       Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one, op,
                               Kokkos::Max<int>(failure));

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "kernels/line_smoother.hpp"
@@ -306,6 +307,48 @@ void line_block_widths_give_identical_bits() {
       EXPECT_NE(msg.find("zero pivot in the tridiagonal solve of x-line j = 21 on level 0"),
                 std::string::npos)
           << msg;
+    }
+  }
+  // Coefficients that fail in the middle of a line (the factorisation's later steps, not its
+  // first) give the same error for every width: a zero pivot (aP = aW = 0 at node 40 of x-line
+  // j = 35: p = 0 - 0 gamma exactly), named on its line in cycle 1; an infinite aP (node 50 of
+  // x-line j = 60), which the initial residual reports before any sweep.
+  struct MidLine {
+    int i, j;
+    double aP, aW;
+  };
+  for (const MidLine c : {MidLine{40, 35, 0.0, 0.0},
+                          MidLine{50, 60, std::numeric_limits<double>::infinity(), -1.0}}) {
+    Stencil5 B;
+    test::build_model_problem(model(nx, ny, 30.0, 3.0), B);
+    auto bP = Kokkos::create_mirror_view_and_copy(HostSpace(), B.aP);
+    auto bW = Kokkos::create_mirror_view_and_copy(HostSpace(), B.aW);
+    bP(c.i, c.j) = c.aP;
+    if (c.aW >= 0.0) bW(c.i, c.j) = c.aW;
+    Kokkos::deep_copy(B.aP, bP);
+    Kokkos::deep_copy(B.aW, bW);
+    std::string first;
+    for (const int width : {1, 3, 16}) {
+      MultigridOptions opt;
+      opt.line_block = width;
+      Multigrid mg;
+      mg.setup(nx, ny, opt);
+      View2D x("x", nx, ny);
+      try {
+        mg.solve(B, x);
+        ADD_FAILURE() << "no exception, width " << width << ", node " << c.i << ", " << c.j;
+      } catch (const Error& e) {
+        const std::string msg = e.what();
+        if (width == 1) first = msg;
+        EXPECT_EQ(msg, first) << "width " << width;
+        if (c.aP == 0.0)
+          EXPECT_NE(msg.find("zero pivot in the tridiagonal solve of x-line j = " +
+                             std::to_string(c.j) + " on level 0 (161 x 110) in cycle 1"),
+                    std::string::npos)
+              << msg;
+        else
+          EXPECT_NE(msg.find("non-finite residual on level 0"), std::string::npos) << msg;
+      }
     }
   }
   MultigridOptions bad;
