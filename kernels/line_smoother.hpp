@@ -189,7 +189,8 @@ struct LineFactor {
 /// direction 1: y-lines (line index i, length ny). colour 0: even lines, 1: odd lines.
 /// Work item w relaxes the `block` lines of this colour 2 (w block) + colour, ... (block <=
 /// MaxBlock; launched over zebra_line_blocks(count, block) items, count = lines of the colour).
-/// With block > 1 the Thomas recurrences of those lines advance together, one along-line step
+/// With block > 1 (and the direction's LineFactor pack; without one each line is solved alone)
+/// the Thomas recurrences of those lines advance together, one along-line step
 /// for all of them at a time: when the lines run across the layout's contiguous index (x-lines
 /// under LayoutRight) the lines of a block are 2 doubles apart, so each cache line fetched serves
 /// several lines instead of one. Every line sees exactly the operations of serial_tridiag_solve
@@ -204,8 +205,8 @@ struct ZebraLineSweep {
   int nx = 0, ny = 0, direction = 0, colour = 0;
   int block = 1;  ///< lines per work item, 1 .. MaxBlock
   int count = 0;  ///< lines of this colour
-  /// Optional (block > 1): this direction's LineFactor pack (same block), whose factorisation
-  /// and couplings the work items read instead of the strided fields; pack_offset: this colour's.
+  /// With block > 1: this direction's LineFactor pack (same block), whose factorisation and
+  /// couplings the blocked lines read instead of the strided fields; pack_offset: this colour's.
   View2D pack;
   long pack_offset = 0;
 
@@ -220,11 +221,10 @@ struct ZebraLineSweep {
       // loop needs no per-line tests.
       if (k1 > k0 && 2 * k0 + colour == 0) solve_line(2 * k0++ + colour, bad_line);
       if (k1 > k0 && 2 * (k1 - 1) + colour == nlines - 1) solve_line(2 * --k1 + colour, bad_line);
-      if (k1 > k0) {
-        if (pack.data() != nullptr)
-          solve_block<true>(item, k0, k1 - k0, bad_line);
-        else
-          solve_block<false>(item, k0, k1 - k0, bad_line);
+      if (pack.data() != nullptr) {
+        if (k1 > k0) solve_block(item, k0, k1 - k0);
+      } else {  // no factored pack (Multigrid builds one wherever block > 1): lines alone
+        for (int k = k0; k < k1; ++k) solve_line(2 * k + colour, bad_line);
       }
     }
   }
@@ -277,40 +277,12 @@ struct ZebraLineSweep {
     if (info != 0 && line + 1 > bad_line) bad_line = line + 1;
   }
 
-  /// d(k) of StencilLineSystem at grid index p with both neighbour lines present, coefficients
-  /// at c of am, apl (and the corners): lo, hi: the along-line neighbours exist.
-  KOKKOS_FORCEINLINE_FUNCTION static double line_rhs(const double* rhs, const double* xv,
-                                                     const double* am, const double* apl,
-                                                     const double* am_lo, const double* am_hi,
-                                                     const double* ap_lo, const double* ap_hi,
-                                                     long p, long c, long s, long off, bool lo,
-                                                     bool hi) {
-    double v = rhs[p];
-    const long qm = p - off, qp = p + off;
-    v += am[c] * xv[qm];
-    if constexpr (Nine) {
-      if (lo) v += am_lo[c] * xv[qm - s];
-      if (hi) v += am_hi[c] * xv[qm + s];
-    }
-    v += apl[c] * xv[qp];
-    if constexpr (Nine) {
-      if (lo) v += ap_lo[c] * xv[qp - s];
-      if (hi) v += ap_hi[c] * xv[qp + s];
-    }
-    return v;
-  }
-
   /// nb (<= MaxBlock) lines of colour-line indices k0 .. k0 + nb - 1 of work item `item`, each
-  /// with both neighbour lines: the arithmetic of serial_tridiag_solve and StencilLineSystem,
-  /// line by line, with the loop over the lines innermost. With Packed the elimination comes
-  /// factored from the LineFactor pack (which checked the pivots): the forward pass is
-  /// x_k = (d_k - a_k x_{k-1}) / p_k with the stored 1 / p_k, the same operations on the same
-  /// values as the unpacked path, which factors from the strided fields as it goes. A line
-  /// whose pivot fails there is finished with whatever values result (serial_tridiag_solve
-  /// stops there; x is unspecified either way) and reported.
-  template <bool Packed>
-  KOKKOS_INLINE_FUNCTION void solve_block(const int item, const int k0, const int nb,
-                                          int& bad_line) const {
+  /// with both neighbour lines, from the LineFactor pack (which checked the pivots): the
+  /// arithmetic of serial_tridiag_solve and StencilLineSystem line by line, the forward pass
+  /// x_k = (d_k - a_k x_{k-1}) / p_k with the stored 1 / p_k and the back substitution with the
+  /// stored gamma, with the loop over the lines innermost.
+  KOKKOS_INLINE_FUNCTION void solve_block(const int item, const int k0, const int nb) const {
     const int line0 = 2 * k0 + colour;
     const long s0 = static_cast<long>(x.stride(0)), s1 = static_cast<long>(x.stride(1));
     const bool xdir = direction == 0;
@@ -319,120 +291,68 @@ struct ZebraLineSweep {
     const long step = 2 * off;        // between the lines of the block
     const int n = xdir ? nx : ny;
     const long base = line0 * off;
-    // coefficient (k, m) at c + k cs + m cm
-    const long cs = Packed ? block : s, cm = Packed ? 1 : step;
-    const double *ap, *alo, *ahi, *am, *apl;
+    // pack entry (k, m) at c + k block + m
+    const long ps = static_cast<long>(pack.stride(0));
+    const double* c = pack.data() + pack_offset + static_cast<long>(item) * block * n +
+                      (k0 - item * block);
+    const double* inv = c + kPackInvPivot * ps;
+    const double* alo = c + kPackLo * ps;
+    const double* gam = c + kPackGamma * ps;
+    const double* am = c + kPackMinus * ps;
+    const double* apl = c + kPackPlus * ps;
     const double *am_lo = nullptr, *am_hi = nullptr, *ap_lo = nullptr, *ap_hi = nullptr;
-    double* wv = nullptr;
-    if constexpr (Packed) {
-      const long ps = static_cast<long>(pack.stride(0));
-      const double* c = pack.data() + pack_offset + static_cast<long>(item) * block * n +
-                        (k0 - item * block);
-      ap = c + kPackInvPivot * ps;  // 1 / pivot
-      alo = c + kPackLo * ps;
-      ahi = c + kPackGamma * ps;  // gamma
-      am = c + kPackMinus * ps;
-      apl = c + kPackPlus * ps;
-      if constexpr (Nine) {
-        am_lo = c + kPackMinusLo * ps;
-        am_hi = c + kPackMinusHi * ps;
-        ap_lo = c + kPackPlusLo * ps;
-        ap_hi = c + kPackPlusHi * ps;
-      }
-    } else {
-      ap = A.aP.data() + base;
-      alo = (xdir ? A.aW : A.aS).data() + base;
-      ahi = (xdir ? A.aE : A.aN).data() + base;
-      am = (xdir ? A.aS : A.aW).data() + base;   // minus-side line
-      apl = (xdir ? A.aN : A.aE).data() + base;  // plus-side line
-      if constexpr (Nine) {
-        am_lo = A.aSW.data() + base;
-        am_hi = (xdir ? A.aSE : A.aNW).data() + base;
-        ap_lo = (xdir ? A.aNW : A.aSE).data() + base;
-        ap_hi = A.aNE.data() + base;
-      }
-      wv = work.data() + base;
+    if constexpr (Nine) {
+      am_lo = c + kPackMinusLo * ps;
+      am_hi = c + kPackMinusHi * ps;
+      ap_lo = c + kPackPlusLo * ps;
+      ap_hi = c + kPackPlusHi * ps;
     }
     const double* rhs = A.b.data() + base;
     double* xv = x.data() + base;
-    auto d = [&](const long p, const long c, const bool lo, const bool hi) -> double {
-      return line_rhs(rhs, xv, am, apl, am_lo, am_hi, ap_lo, ap_hi, p, c, s, off, lo, hi);
+    // d(k) of StencilLineSystem (both neighbour lines present): grid index p, pack entry e
+    auto d = [&](const long p, const long e, const bool lo, const bool hi) -> double {
+      double v = rhs[p];
+      const long qm = p - off, qp = p + off;
+      v += am[e] * xv[qm];
+      if constexpr (Nine) {
+        if (lo) v += am_lo[e] * xv[qm - s];
+        if (hi) v += am_hi[e] * xv[qm + s];
+      }
+      v += apl[e] * xv[qp];
+      if constexpr (Nine) {
+        if (lo) v += ap_lo[e] * xv[qp - s];
+        if (hi) v += ap_hi[e] * xv[qp + s];
+      }
+      return v;
     };
+    // The lines of the block are disjoint: each iteration over m reads and writes only its own
+    // line's entries (and reads the neighbouring lines of the other colour).
     double xk[MaxBlock];
-    if constexpr (Packed) {
-      // The lines of the block are disjoint: each iteration over m reads and writes only its
-      // own line's entries (and reads the neighbouring lines of the other colour).
-      const bool hi0 = n > 1;
+    const bool hi0 = n > 1;
+    LIFTOFF_INDEPENDENT_ITERATIONS
+    for (int m = 0; m < nb; ++m) {
+      const long p = m * step;
+      xk[m] = d(p, m, false, hi0) * inv[m];
+      xv[p] = xk[m];
+    }
+    for (int k = 1; k < n; ++k) {
+      const long pk = k * s, ek = static_cast<long>(k) * block;
+      const bool hi = k + 1 < n;
       LIFTOFF_INDEPENDENT_ITERATIONS
       for (int m = 0; m < nb; ++m) {
-        const long p = m * step, c = m * cm;
-        xk[m] = d(p, c, false, hi0) * ap[c];
+        const long p = pk + m * step, e = ek + m;
+        const double ak = -alo[e];
+        xk[m] = (d(p, e, true, hi) - ak * xk[m]) * inv[e];
         xv[p] = xk[m];
       }
-      for (int k = 1; k < n; ++k) {
-        const long pk = k * s, ck = k * cs;
-        const bool hi = k + 1 < n;
-        LIFTOFF_INDEPENDENT_ITERATIONS
-        for (int m = 0; m < nb; ++m) {
-          const long p = pk + m * step, c = ck + m * cm;
-          const double ak = -alo[c];
-          xk[m] = (d(p, c, true, hi) - ak * xk[m]) * ap[c];
-          xv[p] = xk[m];
-        }
-      }
-      for (int k = n - 2; k >= 0; --k) {
-        const long pk = k * s, ck = k * cs;
-        LIFTOFF_INDEPENDENT_ITERATIONS
-        for (int m = 0; m < nb; ++m) {
-          const long p = pk + m * step, c = ck + m * cm;
-          xk[m] = xv[p] - ahi[c] * xk[m];
-          xv[p] = xk[m];
-        }
-      }
-      (void)bad_line;  // LineFactor checked the pivots
-      return;
-    } else {
-      double gam[MaxBlock];
-      bool ok[MaxBlock];
-      {
-        const bool hi = n > 1;
-        for (int m = 0; m < nb; ++m) {
-          const long p = m * step, c = m * cm;
-          const double pivot = ap[c];
-          ok[m] = kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
-          const double inv = 1.0 / pivot;
-          gam[m] = hi ? -ahi[c] * inv : 0.0;
-          xk[m] = d(p, c, false, hi) * inv;
-          wv[c] = gam[m];
-          xv[p] = xk[m];
-        }
-      }
-      for (int k = 1; k < n; ++k) {
-        const long pk = k * s, ck = k * cs;
-        const bool hi = k + 1 < n;
-        for (int m = 0; m < nb; ++m) {
-          const long p = pk + m * step, c = ck + m * cm;
-          const double ak = -alo[c];
-          const double pivot = ap[c] - ak * gam[m];
-          ok[m] = ok[m] && kmath::fabs(pivot) > 0.0 && kmath::isfinite(pivot);
-          const double inv = 1.0 / pivot;
-          gam[m] = hi ? -ahi[c] * inv : 0.0;
-          xk[m] = (d(p, c, true, hi) - ak * xk[m]) * inv;
-          wv[c] = gam[m];
-          xv[p] = xk[m];
-        }
-      }
-      for (int k = n - 2; k >= 0; --k) {
-        const long pk = k * s, ck = k * cs;
-        for (int m = 0; m < nb; ++m) {
-          const long p = pk + m * step, c = ck + m * cm;
-          xk[m] = xv[p] - wv[c] * xk[m];
-          xv[p] = xk[m];
-        }
-      }
+    }
+    for (int k = n - 2; k >= 0; --k) {
+      const long pk = k * s, ek = static_cast<long>(k) * block;
+      LIFTOFF_INDEPENDENT_ITERATIONS
       for (int m = 0; m < nb; ++m) {
-        const int line = line0 + 2 * m;
-        if (!ok[m] && line + 1 > bad_line) bad_line = line + 1;
+        const long p = pk + m * step, e = ek + m;
+        xk[m] = xv[p] - gam[e] * xk[m];
+        xv[p] = xk[m];
       }
     }
   }
@@ -476,7 +396,7 @@ struct ZebraRelaxSerial {
             const ZebraLineSweep<Nine, kMaxLineBlock> op{
                 A,     x, work,  nx, ny, direction, colour, b, count, pack[direction],
                 colour == 0 ? 0 : pack_colour1[direction]};
-            const int items = (count + b - 1) / b;  // zebra_line_blocks
+            const int items = zebra_line_blocks(count, b);
             for (int k = 0; k < items; ++k) op(k, bad_line);
             if (pack_bad[direction][colour] > bad_line) bad_line = pack_bad[direction][colour];
           } else {
