@@ -108,25 +108,20 @@ KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, 
   }
 }
 
-/// reynolds_face_flux with the scheme and the flow-factor kind (ff.kind) chosen at run time, for
-/// single evaluations (tests, checks); the per-face kernel is instantiated per scheme and kind.
-KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
-                                               double PL, double PR, double Hf, double lam,
-                                               double len, double geo, double& J, double& dJdL,
-                                               double& dJdR, bool extremes = false,
-                                               double Hlo = 0.0, double Hhi = 0.0,
-                                               double w_hi = 0.5) {
+/// Calls f(std::integral_constant<int, Scheme>(), std::integral_constant<int, Kind>()) for a
+/// scheme code and flow-factor kind (static_cast<int>(FlowFactorKind)) known only at run time:
+/// the one place that maps them onto the compile-time instantiations of the face flux. Codes
+/// outside the enums take the power law and Fukui-Kaneko (callers that can see bad codes check
+/// them first).
+template <class F>
+KOKKOS_INLINE_FUNCTION void with_face_flux_instance(int scheme, int kind, const F& f) {
   auto with_kind = [&](auto scheme_tag) {
-    constexpr int S = decltype(scheme_tag)::value;
-    if (ff.kind == static_cast<int>(FlowFactorKind::Continuum))
-      reynolds_face_flux<S, static_cast<int>(FlowFactorKind::Continuum)>(
-          ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR, extremes, Hlo, Hhi, w_hi);
-    else if (ff.kind == static_cast<int>(FlowFactorKind::Polynomial))
-      reynolds_face_flux<S, static_cast<int>(FlowFactorKind::Polynomial)>(
-          ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR, extremes, Hlo, Hhi, w_hi);
+    if (kind == static_cast<int>(FlowFactorKind::Continuum))
+      f(scheme_tag, std::integral_constant<int, static_cast<int>(FlowFactorKind::Continuum)>());
+    else if (kind == static_cast<int>(FlowFactorKind::Polynomial))
+      f(scheme_tag, std::integral_constant<int, static_cast<int>(FlowFactorKind::Polynomial)>());
     else
-      reynolds_face_flux<S, static_cast<int>(FlowFactorKind::FukuiKaneko)>(
-          ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR, extremes, Hlo, Hhi, w_hi);
+      f(scheme_tag, std::integral_constant<int, static_cast<int>(FlowFactorKind::FukuiKaneko)>());
   };
   switch (scheme) {
     case kUpwind: with_kind(std::integral_constant<int, kUpwind>()); break;
@@ -135,6 +130,20 @@ KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int s
     case kExponential: with_kind(std::integral_constant<int, kExponential>()); break;
     default: with_kind(std::integral_constant<int, kPowerLaw>());
   }
+}
+
+/// reynolds_face_flux with the scheme and the flow-factor kind (ff.kind) chosen at run time, for
+/// single evaluations (tests, checks); the per-face kernel is instantiated per scheme and kind.
+KOKKOS_INLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, int scheme, bool newton,
+                                               double PL, double PR, double Hf, double lam,
+                                               double len, double geo, double& J, double& dJdL,
+                                               double& dJdR, bool extremes = false,
+                                               double Hlo = 0.0, double Hhi = 0.0,
+                                               double w_hi = 0.5) {
+  with_face_flux_instance(scheme, ff.kind, [&](auto s, auto k) {
+    reynolds_face_flux<decltype(s)::value, decltype(k)::value>(
+        ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR, extremes, Hlo, Hhi, w_hi);
+  });
 }
 
 /// Face fluxes, each face once: x-face i (between nodes i-1 and i, i = 1..nx-1, j < ny) into

@@ -24,34 +24,15 @@ int scheme_code(DiffScheme s) {
 }
 
 /// for_nodes of the face-flux kernel instantiated for f's scheme and flow-factor kind.
-template <int Scheme>
-void run_face_fluxes_for_scheme(const char* label, int n0, int n1, const ReynoldsFaceFluxes& f) {
-  switch (static_cast<FlowFactorKind>(f.ff.kind)) {
-    case FlowFactorKind::Continuum:
-      for_nodes(label, n0, n1,
-                ReynoldsFaceFluxesFor<Scheme, static_cast<int>(FlowFactorKind::Continuum)>{f});
-      return;
-    case FlowFactorKind::Polynomial:
-      for_nodes(label, n0, n1,
-                ReynoldsFaceFluxesFor<Scheme, static_cast<int>(FlowFactorKind::Polynomial)>{f});
-      return;
-    case FlowFactorKind::FukuiKaneko:
-      for_nodes(label, n0, n1,
-                ReynoldsFaceFluxesFor<Scheme, static_cast<int>(FlowFactorKind::FukuiKaneko)>{f});
-      return;
-  }
-  throw Error("ReynoldsSolver: unknown flow-factor kind " + std::to_string(f.ff.kind));
-}
-
 void run_face_fluxes(const char* label, int n0, int n1, const ReynoldsFaceFluxes& f) {
-  switch (f.scheme) {
-    case kUpwind: return run_face_fluxes_for_scheme<kUpwind>(label, n0, n1, f);
-    case kHybrid: return run_face_fluxes_for_scheme<kHybrid>(label, n0, n1, f);
-    case kPowerLaw: return run_face_fluxes_for_scheme<kPowerLaw>(label, n0, n1, f);
-    case kCentral: return run_face_fluxes_for_scheme<kCentral>(label, n0, n1, f);
-    case kExponential: return run_face_fluxes_for_scheme<kExponential>(label, n0, n1, f);
-  }
-  throw Error("ReynoldsSolver: unknown scheme code " + std::to_string(f.scheme));
+  LIFTOFF_REQUIRE(f.scheme >= kUpwind && f.scheme <= kExponential,
+                  "ReynoldsSolver: unknown scheme code " + std::to_string(f.scheme));
+  LIFTOFF_REQUIRE(f.ff.kind >= static_cast<int>(FlowFactorKind::Continuum) &&
+                      f.ff.kind <= static_cast<int>(FlowFactorKind::FukuiKaneko),
+                  "ReynoldsSolver: unknown flow-factor kind " + std::to_string(f.ff.kind));
+  with_face_flux_instance(f.scheme, f.ff.kind, [&](auto s, auto k) {
+    for_nodes(label, n0, n1, ReynoldsFaceFluxesFor<decltype(s)::value, decltype(k)::value>{f});
+  });
 }
 
 }  // namespace
