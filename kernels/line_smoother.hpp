@@ -825,16 +825,21 @@ struct RestrictResidual {
 };
 
 /// The prolonged correction at fine node (i, j).
-KOKKOS_INLINE_FUNCTION double prolonged(const ProlongationWeights& P, const View2D& xc, int nx,
-                                        int ny, int cx, int cy, int i, int j) {
-  int il, ih, jl, jh;
-  coarse_neighbours(i, nx, cx, il, ih);
-  coarse_neighbours(j, ny, cy, jl, jh);
+/// prolonged() with the coarse neighbours (il, ih) of i and (jl, jh) of j already found.
+KOKKOS_FORCEINLINE_FUNCTION double prolonged_from(const ProlongationWeights& P, const View2D& xc,
+                                                  int i, int j, int il, int ih, int jl, int jh) {
   double e = P.w00(i, j) * xc(il, jl);
   if (ih != il) e += P.w10(i, j) * xc(ih, jl);
   if (jh != jl) e += P.w01(i, j) * xc(il, jh);
   if (ih != il && jh != jl) e += P.w11(i, j) * xc(ih, jh);
   return e;
+}
+KOKKOS_INLINE_FUNCTION double prolonged(const ProlongationWeights& P, const View2D& xc, int nx,
+                                        int ny, int cx, int cy, int i, int j) {
+  int il, ih, jl, jh;
+  coarse_neighbours(i, nx, cx, il, ih);
+  coarse_neighbours(j, ny, cy, jl, jh);
+  return prolonged_from(P, xc, i, j, il, ih, jl, jh);
 }
 
 /// x += scale * P xc (overwrite = true: x = P xc), row by row.
@@ -856,11 +861,7 @@ struct ProlongCorrection {
     for (int j = 0; j < ny; ++j) {
       int jl, jh;
       coarse_neighbours(j, ny, cy, jl, jh);
-      double p = P.w00(i, j) * xc(il, jl);
-      if (ih != il) p += P.w10(i, j) * xc(ih, jl);
-      if (jh != jl) p += P.w01(i, j) * xc(il, jh);
-      if (ih != il && jh != jl) p += P.w11(i, j) * xc(ih, jh);
-      const double e = scale * p;
+      const double e = scale * prolonged_from(P, xc, i, j, il, ih, jl, jh);
       x(i, j) = overwrite ? e : x(i, j) + e;
     }
   }
