@@ -290,24 +290,29 @@ void line_block_widths_give_identical_bits() {
     EXPECT_EQ(std::memcmp(hy.data(), ref_relax.data(), sizeof(double) * hy.size()), 0)
         << "relaxation, width " << width;
   }
-  auto hP = Kokkos::create_mirror_view_and_copy(HostSpace(), A.aP);
-  hP(0, 21) = 0.0;  // first pivot of x-line j = 21 (a decoupled edge node)
-  Kokkos::deep_copy(A.aP, hP);
-  for (const int width : {1, 3, 16}) {
+  // The error of a solve of S with line blocks of `width` ("" and a failure if none).
+  auto solve_error = [&](const Stencil5& S, const int width) -> std::string {
     MultigridOptions opt;
     opt.line_block = width;
     Multigrid mg;
     mg.setup(nx, ny, opt);
     View2D x("x", nx, ny);
     try {
-      mg.solve(A, x);
-      ADD_FAILURE() << "no exception, width " << width;
+      mg.solve(S, x);
     } catch (const Error& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find("zero pivot in the tridiagonal solve of x-line j = 21 on level 0"),
-                std::string::npos)
-          << msg;
+      return e.what();
     }
+    ADD_FAILURE() << "no exception, width " << width;
+    return "";
+  };
+  auto hP = Kokkos::create_mirror_view_and_copy(HostSpace(), A.aP);
+  hP(0, 21) = 0.0;  // first pivot of x-line j = 21 (a decoupled edge node)
+  Kokkos::deep_copy(A.aP, hP);
+  for (const int width : {1, 3, 16}) {
+    const std::string msg = solve_error(A, width);
+    EXPECT_NE(msg.find("zero pivot in the tridiagonal solve of x-line j = 21 on level 0"),
+              std::string::npos)
+        << msg;
   }
   // Coefficients that fail in the middle of a line (the factorisation's later steps, not its
   // first) give the same error for every width: a zero pivot (aP = aW = 0 at node 40 of x-line
@@ -329,26 +334,16 @@ void line_block_widths_give_identical_bits() {
     Kokkos::deep_copy(B.aW, bW);
     std::string first;
     for (const int width : {1, 3, 16}) {
-      MultigridOptions opt;
-      opt.line_block = width;
-      Multigrid mg;
-      mg.setup(nx, ny, opt);
-      View2D x("x", nx, ny);
-      try {
-        mg.solve(B, x);
-        ADD_FAILURE() << "no exception, width " << width << ", node " << c.i << ", " << c.j;
-      } catch (const Error& e) {
-        const std::string msg = e.what();
-        if (width == 1) first = msg;
-        EXPECT_EQ(msg, first) << "width " << width;
-        if (c.aP == 0.0)
-          EXPECT_NE(msg.find("zero pivot in the tridiagonal solve of x-line j = " +
-                             std::to_string(c.j) + " on level 0 (161 x 110) in cycle 1"),
-                    std::string::npos)
-              << msg;
-        else
-          EXPECT_NE(msg.find("non-finite residual on level 0"), std::string::npos) << msg;
-      }
+      const std::string msg = solve_error(B, width);
+      if (width == 1) first = msg;
+      EXPECT_EQ(msg, first) << "width " << width << ", node " << c.i << ", " << c.j;
+      if (c.aP == 0.0)
+        EXPECT_NE(msg.find("zero pivot in the tridiagonal solve of x-line j = " +
+                           std::to_string(c.j) + " on level 0 (161 x 110) in cycle 1"),
+                  std::string::npos)
+            << msg;
+      else
+        EXPECT_NE(msg.find("non-finite residual on level 0"), std::string::npos) << msg;
     }
   }
   MultigridOptions bad;
