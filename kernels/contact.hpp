@@ -97,6 +97,18 @@ KOKKOS_INLINE_FUNCTION void contact_asymptote(const ContactTableParams& p, doubl
   }
 }
 
+/// (G_p(h), G_a(h)) from the table, for h_lo <= h < h_hi: both cubics of the interval as pairs.
+template <class CoefView>
+KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table(const CoefView& coef,
+                                                     const ContactTableParams& p, double h) {
+  const double x = (h - p.h_lo) * p.inv_dh;
+  int k = static_cast<int>(x);
+  if (k >= p.n_intervals) k = p.n_intervals - 1;
+  const DoublePair tau = splat(x - k);
+  const double* c = coef.data() + kContactCoefPerInterval * k;
+  return load_pair(c) + tau * (load_pair(c + 2) + tau * (load_pair(c + 4) + tau * load_pair(c + 6)));
+}
+
 /// The nondimensional contact integrals G_p(h) and G_a(h) at h = d/sigma: table lookup inside
 /// [h_lo, h_hi), the asymptote below, zero at and above h_hi (and for NaN).
 template <class CoefView>
@@ -111,13 +123,9 @@ KOKKOS_INLINE_FUNCTION void contact_integrals(const CoefView& coef, const Contac
     contact_asymptote(p, h, gp, ga);
     return;
   }
-  const double x = (h - p.h_lo) * p.inv_dh;
-  int k = static_cast<int>(x);
-  if (k >= p.n_intervals) k = p.n_intervals - 1;
-  const double tau = x - k;
-  const int b = kContactCoefPerInterval * k;
-  gp = coef(b) + tau * (coef(b + 2) + tau * (coef(b + 4) + tau * coef(b + 6)));
-  ga = coef(b + 1) + tau * (coef(b + 3) + tau * (coef(b + 5) + tau * coef(b + 7)));
+  const DoublePair g = contact_table(coef, p, h);
+  gp = g.first();
+  ga = g.second();
 }
 
 /// G_p alone (the pressure field without the area): half the table loads.
@@ -210,31 +218,64 @@ struct ContactReduceFunctor {
   double x_g_m = 0.0, y_g_m = 0.0;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i, value_type& sum) const {
+    // A local copy: its View pointers stay in registers across the row (the pressure stores
+    // cannot reach them), instead of being reloaded per cell.
+    const ContactReduceFunctor g = *this;
+    g.row(i, sum);
+  }
+
+  /// Row i. Inside the table (the cells that matter) the loop does the lookup and the sums
+  /// with no other test; the non-finite check runs only outside it (a table cell's separation
+  /// is finite). Cells below the table (deep interference, h < h_lo) take a second pass over
+  /// the row, only where the row has one, so that the main loop stays small. The sums pair
+  /// up: (force, area) and (roll arm, spacing).
+  KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
     const int ny = static_cast<int>(spacing_m.extent(1));
-    double f_sum = 0.0, fy_sum = 0.0, fd_sum = 0.0, a_sum = 0.0;
+    const double inv_sigma = s.inv_sigma, h_lo = p.h_lo, h_hi = p.h_hi;
+    DoublePair fa_sum = splat(0.0), yd_sum = splat(0.0);  // (sum gp wy, sum ga wy), (fy, fd)
     long count = 0, bad = 0;
-    for (int j = 0; j < ny; ++j) {
-      const double d = spacing_m(i, j);
-      double gp, ga;
-      contact_integrals(coef, p, d * s.inv_sigma, gp, ga);
+    bool deep = false;
+    // the sums of a cell of integrals g = (G_p, G_a) and separation d
+    auto add = [&](const int j, const DoublePair g, const double d) {
+      const double gp = g.first();
       if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
       if (gp > 0.0) {
         const double wy = width_y_m(j);
         const double fw = gp * wy;  // force per unit x-width / pressure scale
-        const double aw = ga * wy;
-        f_sum += fw;
-        a_sum += aw;
-        fy_sum += fw * (y_g_m - centre_y_m(j));
-        fd_sum += fw * d;
+        fa_sum = fa_sum + g * splat(wy);
+        yd_sum = yd_sum + splat(fw) * pair_of(y_g_m - centre_y_m(j), d);
         ++count;
       }
-      if (!kmath::isfinite(d)) ++bad;
+    };
+    for (int j = 0; j < ny; ++j) {
+      const double d = spacing_m(i, j);
+      const double h = d * inv_sigma;
+      if (h < h_hi && !(h < h_lo)) {
+        add(j, contact_table(coef, p, h), d);
+      } else {
+        if (!kmath::isfinite(d)) ++bad;
+        if (h < h_hi)
+          deep = true;  // below the table: the second pass
+        else if (WritePressure)
+          pressure_Pa(i, j) = 0.0;  // above the table (or NaN): no contact
+      }
     }
+    if (deep) {
+      for (int j = 0; j < ny; ++j) {
+        const double d = spacing_m(i, j);
+        const double h = d * inv_sigma;
+        if (!(h < h_lo)) continue;
+        double gp, ga;
+        contact_asymptote(p, h, gp, ga);
+        add(j, pair_of(gp, ga), d);
+      }
+    }
+    const double f_sum = fa_sum.first(), a_sum = fa_sum.second();
     const double sx = s.pressure_scale_Pa * width_x_m(i);
     sum.force_N += sx * f_sum;
     sum.pitch_moment_Nm += sx * f_sum * (x_g_m - centre_x_m(i));
-    sum.roll_moment_Nm += sx * fy_sum;
-    sum.force_spacing_Nm += sx * fd_sum;
+    sum.roll_moment_Nm += sx * yd_sum.first();
+    sum.force_spacing_Nm += sx * yd_sum.second();
     sum.real_area_m2 += s.area_scale * width_x_m(i) * a_sum;
     sum.cells_in_contact += count;
     sum.bad_cells += bad;

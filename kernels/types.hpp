@@ -118,6 +118,67 @@ void reduce_nodes(const std::string& label, int nx, int ny, const F& f, Result&&
 #define LIFTOFF_INDEPENDENT_ITERATIONS
 #endif
 
+/// Two doubles operated on together, lane by lane (the pressure and area cubics of the contact
+/// table, kernels/contact.hpp): one SSE2 instruction per operation through GCC/Clang's vector
+/// extension on host compilers, a plain pair elsewhere (devices, other compilers). Each lane
+/// does the same IEEE operations either way, so the results are the same bits
+/// (-DLIFTOFF_NO_VECTOR_PAIR forces the plain pair, to check that).
+#if !defined(LIFTOFF_NO_VECTOR_PAIR) && defined(__GNUC__) && !defined(__CUDACC__) && \
+    !defined(__HIPCC__) && !defined(__SYCL_DEVICE_ONLY__) && !defined(__INTEL_COMPILER)
+#define LIFTOFF_VECTOR_PAIR 1
+#endif
+struct DoublePair {
+#ifdef LIFTOFF_VECTOR_PAIR
+  typedef double Vec __attribute__((vector_size(16)));
+  Vec v;
+#else
+  double v[2];
+#endif
+  KOKKOS_FORCEINLINE_FUNCTION double first() const { return v[0]; }
+  KOKKOS_FORCEINLINE_FUNCTION double second() const { return v[1]; }
+};
+/// (a, b).
+KOKKOS_FORCEINLINE_FUNCTION DoublePair pair_of(double a, double b) {
+  DoublePair r;
+#ifdef LIFTOFF_VECTOR_PAIR
+  r.v = DoublePair::Vec{a, b};
+#else
+  r.v[0] = a;
+  r.v[1] = b;
+#endif
+  return r;
+}
+/// (a, a).
+KOKKOS_FORCEINLINE_FUNCTION DoublePair splat(double a) { return pair_of(a, a); }
+/// (p[0], p[1]) (any alignment).
+KOKKOS_FORCEINLINE_FUNCTION DoublePair load_pair(const double* p) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  __builtin_memcpy(&r.v, p, sizeof(r.v));
+  return r;
+#else
+  return pair_of(p[0], p[1]);
+#endif
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair operator+(const DoublePair& a, const DoublePair& b) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  r.v = a.v + b.v;
+  return r;
+#else
+  return pair_of(a.v[0] + b.v[0], a.v[1] + b.v[1]);
+#endif
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair operator*(const DoublePair& a, const DoublePair& b) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  r.v = a.v * b.v;
+  return r;
+#else
+  return pair_of(a.v[0] * b.v[0], a.v[1] * b.v[1]);
+#endif
+}
+
 // Kokkos 3.4 keeps its math functions in Kokkos::Experimental; 3.7+ in Kokkos::.
 namespace kmath {
 #if KOKKOS_VERSION >= 30700
