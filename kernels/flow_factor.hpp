@@ -62,16 +62,10 @@ struct FlowFactorModel {
     const int oct = static_cast<int>(bits >> 52) - biased_e_lo;  // D > 0: no sign bit
     double r, dRdD;
     if (oct >= 0 && oct < n_oct) {
-      const int shift = 52 - log2_per_octave;  // mantissa bits below the interval index
-      const std::uint64_t mant = bits & ((std::uint64_t(1) << 52) - 1);
-      const int k = static_cast<int>(mant >> shift);
-      const double u = static_cast<double>(static_cast<std::int64_t>(
-                           mant & ((std::uint64_t(1) << shift) - 1))) * u_scale;
-      const int b = 4 * ((oct << log2_per_octave) + k);
-      const double a0 = coef(b), a1 = coef(b + 1), a2 = coef(b + 2), a3 = coef(b + 3);
-      r = a0 + u * (a1 + u * (a2 + u * a3));
-      dRdD = (a1 + u * (2.0 * a2 + u * (3.0 * a3))) *
-             (static_cast<double>((1 << log2_per_octave) + k) + u) * inv_D;
+      int b;
+      double u, kk;
+      table_point(bits, oct, b, u, kk);
+      table_piece(coef(b), coef(b + 1), coef(b + 2), coef(b + 3), u, kk, inv_D, r, dRdD);
     } else if (oct < 0) {
       r = lo_R + lo_dR * (kmath::log(D) - s_lo);
       dRdD = lo_dR * inv_D;
@@ -81,6 +75,57 @@ struct FlowFactorModel {
     }
     qhat = 6.0 * r * inv_D + 1.0;
     g = 6.0 * dRdD + 1.0;
+  }
+
+  /// The table interval of D inside the table (bits = D's bits, oct its octave): the record's
+  /// first coefficient b, the local coordinate u and K + k (D = 2^e (K + k + u) / K).
+  KOKKOS_FORCEINLINE_FUNCTION void table_point(std::uint64_t bits, int oct, int& b, double& u,
+                                               double& kk) const {
+    const int shift = 52 - log2_per_octave;  // mantissa bits below the interval index
+    const std::uint64_t mant = bits & ((std::uint64_t(1) << 52) - 1);
+    const int k = static_cast<int>(mant >> shift);
+    u = static_cast<double>(static_cast<std::int64_t>(mant & ((std::uint64_t(1) << shift) - 1))) *
+        u_scale;
+    b = 4 * ((oct << log2_per_octave) + k);
+    kk = static_cast<double>((1 << log2_per_octave) + k);
+  }
+
+  /// R and dR/dD of one cubic piece (coefficients a0..a3 of u^i), for double or DoublePair.
+  template <class T>
+  KOKKOS_FORCEINLINE_FUNCTION static void table_piece(const T& a0, const T& a1, const T& a2,
+                                                      const T& a3, const T& u, const T& kk,
+                                                      const T& inv_D, T& r, T& dRdD) {
+    r = a0 + u * (a1 + u * (a2 + u * a3));
+    dRdD = (a1 + u * (lanes_of<T>(2.0) * a2 + u * (lanes_of<T>(3.0) * a3))) * (kk + u) * inv_D;
+  }
+
+  /// fk_evaluate of two values of D at once (lanes; the same operations per lane, so the same
+  /// bits): in pairs where both lie in the table, lane by lane otherwise.
+  KOKKOS_FORCEINLINE_FUNCTION void fk_evaluate(DoublePair D_in, DoublePair& qhat,
+                                               DoublePair& g) const {
+    const DoublePair D = pair_fmax(D_in, splat(1e-300));
+    const std::uint64_t bits0 = double_bits(D.first()), bits1 = double_bits(D.second());
+    const int oct0 = static_cast<int>(bits0 >> 52) - biased_e_lo;
+    const int oct1 = static_cast<int>(bits1 >> 52) - biased_e_lo;
+    if (!(oct0 >= 0 && oct0 < n_oct && oct1 >= 0 && oct1 < n_oct)) {
+      double q0, g0, q1, g1;
+      fk_evaluate(D.first(), q0, g0);
+      fk_evaluate(D.second(), q1, g1);
+      qhat = pair_of(q0, q1);
+      g = pair_of(g0, g1);
+      return;
+    }
+    const DoublePair inv_D = splat(1.0) / D;
+    int b0, b1;
+    double u0, u1, k0, k1;
+    table_point(bits0, oct0, b0, u0, k0);
+    table_point(bits1, oct1, b1, u1, k1);
+    DoublePair r, dRdD;
+    table_piece(pair_of(coef(b0), coef(b1)), pair_of(coef(b0 + 1), coef(b1 + 1)),
+                pair_of(coef(b0 + 2), coef(b1 + 2)), pair_of(coef(b0 + 3), coef(b1 + 3)),
+                pair_of(u0, u1), pair_of(k0, k1), inv_D, r, dRdD);
+    qhat = splat(6.0) * r * inv_D + splat(1.0);
+    g = splat(6.0) * dRdD + splat(1.0);
   }
 
   /// Q_P(D) and dQ_P/dD from the table (D > 0).
@@ -107,6 +152,23 @@ struct FlowFactorModel {
     } else {
       // Q̂(zeta) = Q̂_FK(D0 zeta); d(Q̂ zeta)/d zeta = d(Q̂ D)/dD = 6 dQ_P/dD
       fk_evaluate(D0 * kmath::fmax(zeta, 1e-300), qhat, g);
+    }
+  }
+
+  /// evaluate_as of two values of zeta at once (lanes; the same operations per lane).
+  template <int Kind>
+  KOKKOS_FORCEINLINE_FUNCTION void evaluate_as(DoublePair zeta, DoublePair& qhat,
+                                               DoublePair& g) const {
+    if constexpr (Kind == static_cast<int>(FlowFactorKind::Continuum)) {
+      qhat = splat(1.0);
+      g = splat(1.0);
+    } else if constexpr (Kind == static_cast<int>(FlowFactorKind::Polynomial)) {
+      const DoublePair z = pair_fmax(zeta, splat(1e-300));
+      const DoublePair K = splat(kappa) / z;
+      qhat = splat(1.0) + splat(c1) * K + splat(c2) * K * K;
+      g = splat(1.0) - splat(c2) * K * K;
+    } else {
+      fk_evaluate(splat(D0) * pair_fmax(zeta, splat(1e-300)), qhat, g);
     }
   }
 

@@ -22,6 +22,17 @@ namespace liftoff {
 /// Scheme codes (same order as liftoff::DiffScheme).
 enum ReynoldsSchemeCode : int { kUpwind = 0, kHybrid = 1, kPowerLaw = 2, kCentral = 3, kExponential = 4 };
 
+/// The power law's A(Pe) = max(0, 1 - Pe/10)^5 and B(Pe) = (1 - Pe/10)^4 (1 + 0.4 Pe) (0 for
+/// Pe >= 10), for double or DoublePair lanes.
+template <class T>
+KOKKOS_FORCEINLINE_FUNCTION void power_law_function(const T& pe, T& A, T& B) {
+  const T zero = lanes_of<T>(0.0);
+  const T t = lanes_of<T>(1.0) - lanes_of<T>(0.1) * pe;
+  const T t2 = t * t, t4 = t2 * t2;
+  A = select_greater(zero, t, zero, t4 * t);  // t <= 0 (Pe >= 10): 0
+  B = select_greater(zero, t, zero, t4 * (lanes_of<T>(1.0) + lanes_of<T>(0.4) * pe));
+}
+
 /// Patankar scheme function A(Pe) (Pe >= 0) and B(Pe) = d(D A(|F|/D))/dD = A - Pe A'(Pe), for a
 /// scheme known at compile time (the face-flux kernel is instantiated per scheme).
 template <int Scheme>
@@ -49,15 +60,35 @@ KOKKOS_FORCEINLINE_FUNCTION void scheme_function(double pe, double& A, double& B
     }
   } else {  // power law
     static_assert(Scheme == kPowerLaw, "unknown scheme code");
-    const double t = 1.0 - 0.1 * pe;
-    if (t <= 0.0) {
-      A = 0.0;
-      B = 0.0;
-    } else {
-      const double t2 = t * t, t4 = t2 * t2;
-      A = t4 * t;
-      B = t4 * (1.0 + 0.4 * pe);
-    }
+    power_law_function(pe, A, B);
+  }
+}
+
+/// The flux and its derivatives from the Couette strength F = lam H_f len, the diffusion
+/// strength D = Gamma_f len / delta and g H3 (dGamma_f/dP_f) of a face (reynolds_face_flux),
+/// for double or (power law) DoublePair lanes.
+template <int Scheme, class T>
+KOKKOS_FORCEINLINE_FUNCTION void face_flux_tail(bool newton, const T& PL, const T& PR,
+                                                const T& F, const T& D, const T& geo,
+                                                const T& g, const T& H3, T& J, T& dJdL,
+                                                T& dJdR) {
+  static_assert(std::is_same<T, double>::value || Scheme == kPowerLaw,
+                "face pairs are written for the power law");
+  const T zero = lanes_of<T>(0.0);
+  const T pe = select_greater(D, zero, lane_fabs(F) / D, lanes_of<T>(1e300));
+  T A, B;
+  if constexpr (std::is_same<T, double>::value)
+    scheme_function<Scheme>(pe, A, B);
+  else
+    power_law_function(pe, A, B);
+  const T a = D * A + lane_fmax(-F, zero);
+  J = F * PL + a * (PL - PR);
+  dJdL = F + a;
+  dJdR = -a;
+  if (newton) {
+    const T dadP = B * geo * g * H3 * lanes_of<T>(0.5);  // d a / d P_L = d a / d P_R
+    dJdL = dJdL + (PL - PR) * dadP;
+    dJdR = dJdR + (PL - PR) * dadP;
   }
 }
 
@@ -93,19 +124,25 @@ KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, 
     H3 = 1.0;
     D = geo * q * Pf;
   }
-  const double F = lam * Hf * len;
-  const double pe = D > 0.0 ? kmath::fabs(F) / D : 1e300;
-  double A, B;
-  scheme_function<Scheme>(pe, A, B);
-  const double a = D * A + kmath::fmax(-F, 0.0);
-  J = F * PL + a * (PL - PR);
-  dJdL = F + a;
-  dJdR = -a;
-  if (newton) {
-    const double dadP = B * geo * g * H3 * 0.5;  // d a / d P_L = d a / d P_R
-    dJdL += (PL - PR) * dadP;
-    dJdR += (PL - PR) * dadP;
-  }
+  face_flux_tail<Scheme>(newton, PL, PR, lam * Hf * len, D, geo, g, H3, J, dJdL, dJdR);
+}
+
+/// reynolds_face_flux (mean face rule) of two faces at once (DoublePair lanes, the power law
+/// only): the same operations per lane, so the same bits as two calls.
+template <int Scheme, int Kind>
+KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, bool newton,
+                                                    const DoublePair& PL, const DoublePair& PR,
+                                                    const DoublePair& Hf, const DoublePair& lam,
+                                                    const DoublePair& len, const DoublePair& geo,
+                                                    DoublePair& J, DoublePair& dJdL,
+                                                    DoublePair& dJdR) {
+  static_assert(Scheme == kPowerLaw, "face pairs are written for the power law");
+  const DoublePair Pf = splat(0.5) * (PL + PR);
+  DoublePair q, g;
+  ff.evaluate_as<Kind>(Pf * Hf, q, g);
+  const DoublePair H3 = Hf * Hf * Hf;
+  const DoublePair D = geo * q * Pf * H3;
+  face_flux_tail<Scheme>(newton, PL, PR, lam * Hf * len, D, geo, g, H3, J, dJdL, dJdR);
 }
 
 /// Calls f(std::integral_constant<int, Scheme>(), std::integral_constant<int, Kind>()) for a
@@ -202,6 +239,37 @@ struct ReynoldsFaceFluxes {
     }
   }
 
+  /// Faces (i, j) and (i, j + 1) of direction Dir at once (face<Scheme, Kind, Dir> as
+  /// DoublePair lanes, the same bits): mean face rule and a layout with j contiguous only.
+  template <int Scheme, int Kind, int Dir>
+  KOKKOS_FORCEINLINE_FUNCTION void face_pair(const int i, const int j) const {
+    constexpr bool xf = Dir == 0;
+    const double* PLp = xf ? &P(i - 1, j) : &P(i, j - 1);
+    DoublePair J, dL, dR;
+    reynolds_face_flux<Scheme, Kind>(
+        ff, newton, load_pair(PLp), load_pair(&P(i, j)),
+        splat(inv_hm) * load_pair(xf ? &h_xf(i, j) : &h_yf(i, j)),
+        load_pair(xf ? &lam_x(i, j) : &lam_y(i, j)), load_pair(xf ? &len_x(i, j) : &len_y(i, j)),
+        load_pair(xf ? &geo_x(i, j) : &geo_y(i, j)), J, dL, dR);
+    store_pair(xf ? &Jx(i, j) : &Jy(i, j), J);
+    if (derivatives) {
+      store_pair(xf ? &dLx(i, j) : &dLy(i, j), dL);
+      store_pair(xf ? &dRx(i, j) : &dRy(i, j), dR);
+    }
+  }
+
+  /// Faces j0 .. j1 - 1 of direction Dir in row i: in pairs where written for (the power law,
+  /// the mean face rule, j contiguous), one by one otherwise.
+  template <int Scheme, int Kind, int Dir>
+  KOKKOS_FORCEINLINE_FUNCTION void face_run(const int i, int j, const int j1) const {
+    if constexpr (Scheme == kPowerLaw &&
+                  std::is_same<View2D::array_layout, Kokkos::LayoutRight>::value) {
+      if (!extremes)
+        for (; j + 1 < j1; j += 2) face_pair<Scheme, Kind, Dir>(i, j);
+    }
+    for (; j < j1; ++j) face<Scheme, Kind, Dir>(i, j);
+  }
+
   /// The two faces of index (i, j) (those that exist).
   template <int Scheme, int Kind>
   KOKKOS_FORCEINLINE_FUNCTION void faces(const int i, const int j) const {
@@ -214,10 +282,8 @@ struct ReynoldsFaceFluxes {
   /// faces in its body: fewer live values per loop.
   template <int Scheme, int Kind>
   KOKKOS_FORCEINLINE_FUNCTION void face_row(const int i) const {
-    if (i >= 1 && i < nx)
-      for (int j = 0; j < ny; ++j) face<Scheme, Kind, 0>(i, j);
-    if (i < nx)
-      for (int j = 1; j < ny; ++j) face<Scheme, Kind, 1>(i, j);
+    if (i >= 1 && i < nx) face_run<Scheme, Kind, 0>(i, 0, ny);
+    if (i < nx) face_run<Scheme, Kind, 1>(i, 1, ny);
   }
 };
 

@@ -118,6 +118,26 @@ void reduce_nodes(const std::string& label, int nx, int ny, const F& f, Result&&
 #define LIFTOFF_INDEPENDENT_ITERATIONS
 #endif
 
+// Kokkos 3.4 keeps its math functions in Kokkos::Experimental; 3.7+ in Kokkos::.
+namespace kmath {
+#if KOKKOS_VERSION >= 30700
+namespace km = ::Kokkos;
+#else
+namespace km = ::Kokkos::Experimental;
+#endif
+KOKKOS_INLINE_FUNCTION double sqrt(double x) { return km::sqrt(x); }
+KOKKOS_INLINE_FUNCTION double cbrt(double x) { return km::cbrt(x); }
+KOKKOS_INLINE_FUNCTION double exp(double x) { return km::exp(x); }
+KOKKOS_INLINE_FUNCTION double log(double x) { return km::log(x); }
+KOKKOS_INLINE_FUNCTION double pow(double x, double y) { return km::pow(x, y); }
+KOKKOS_INLINE_FUNCTION double fabs(double x) { return km::fabs(x); }
+KOKKOS_INLINE_FUNCTION double erfc(double x) { return km::erfc(x); }
+KOKKOS_INLINE_FUNCTION double floor(double x) { return km::floor(x); }
+KOKKOS_INLINE_FUNCTION bool isfinite(double x) { return km::isfinite(x); }
+KOKKOS_INLINE_FUNCTION double fmin(double a, double b) { return a < b ? a : b; }
+KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
+}  // namespace kmath
+
 /// Two doubles operated on together, lane by lane (the pressure and area cubics of the contact
 /// table, kernels/contact.hpp): one SSE2 instruction per operation through GCC/Clang's vector
 /// extension on host compilers, a plain pair elsewhere (devices, other compilers). Each lane
@@ -179,25 +199,88 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair operator*(const DoublePair& a, const Doub
 #endif
 }
 
-// Kokkos 3.4 keeps its math functions in Kokkos::Experimental; 3.7+ in Kokkos::.
-namespace kmath {
-#if KOKKOS_VERSION >= 30700
-namespace km = ::Kokkos;
+KOKKOS_FORCEINLINE_FUNCTION DoublePair operator-(const DoublePair& a, const DoublePair& b) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  r.v = a.v - b.v;
+  return r;
 #else
-namespace km = ::Kokkos::Experimental;
+  return pair_of(a.v[0] - b.v[0], a.v[1] - b.v[1]);
 #endif
-KOKKOS_INLINE_FUNCTION double sqrt(double x) { return km::sqrt(x); }
-KOKKOS_INLINE_FUNCTION double cbrt(double x) { return km::cbrt(x); }
-KOKKOS_INLINE_FUNCTION double exp(double x) { return km::exp(x); }
-KOKKOS_INLINE_FUNCTION double log(double x) { return km::log(x); }
-KOKKOS_INLINE_FUNCTION double pow(double x, double y) { return km::pow(x, y); }
-KOKKOS_INLINE_FUNCTION double fabs(double x) { return km::fabs(x); }
-KOKKOS_INLINE_FUNCTION double erfc(double x) { return km::erfc(x); }
-KOKKOS_INLINE_FUNCTION double floor(double x) { return km::floor(x); }
-KOKKOS_INLINE_FUNCTION bool isfinite(double x) { return km::isfinite(x); }
-KOKKOS_INLINE_FUNCTION double fmin(double a, double b) { return a < b ? a : b; }
-KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
-}  // namespace kmath
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair operator/(const DoublePair& a, const DoublePair& b) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  r.v = a.v / b.v;
+  return r;
+#else
+  return pair_of(a.v[0] / b.v[0], a.v[1] / b.v[1]);
+#endif
+}
+/// p[0], p[1] = v (any alignment).
+KOKKOS_FORCEINLINE_FUNCTION void store_pair(double* p, const DoublePair& v) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  __builtin_memcpy(p, &v.v, sizeof(v.v));
+#else
+  p[0] = v.v[0];
+  p[1] = v.v[1];
+#endif
+}
+/// Lane by lane a > b ? x : y (false where a or b is NaN).
+KOKKOS_FORCEINLINE_FUNCTION DoublePair select_greater(const DoublePair& a, const DoublePair& b,
+                                                      const DoublePair& x, const DoublePair& y) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  r.v = a.v > b.v ? x.v : y.v;
+  return r;
+#else
+  return pair_of(a.v[0] > b.v[0] ? x.v[0] : y.v[0], a.v[1] > b.v[1] ? x.v[1] : y.v[1]);
+#endif
+}
+/// Lane by lane |a| (the sign bit cleared, as fabs).
+KOKKOS_FORCEINLINE_FUNCTION DoublePair pair_fabs(const DoublePair& a) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  typedef long long Bits __attribute__((vector_size(16)));
+  const Bits m = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  DoublePair r;
+  r.v = reinterpret_cast<DoublePair::Vec>(reinterpret_cast<Bits>(a.v) & m);
+  return r;
+#else
+  return pair_of(kmath::fabs(a.v[0]), kmath::fabs(a.v[1]));
+#endif
+}
+/// Lane by lane kmath::fmax: a > b ? a : b.
+KOKKOS_FORCEINLINE_FUNCTION DoublePair pair_fmax(const DoublePair& a, const DoublePair& b) {
+  return select_greater(a, b, a, b);
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair operator-(const DoublePair& a) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  r.v = -a.v;
+  return r;
+#else
+  return pair_of(-a.v[0], -a.v[1]);
+#endif
+}
+
+/// The lane operations for code written once for double and DoublePair (T): a constant in
+/// every lane, and select_greater, fabs and fmax lane by lane.
+template <class T>
+KOKKOS_FORCEINLINE_FUNCTION T lanes_of(double a) {
+  if constexpr (std::is_same<T, double>::value)
+    return a;
+  else
+    return splat(a);
+}
+KOKKOS_FORCEINLINE_FUNCTION double select_greater(double a, double b, double x, double y) {
+  return a > b ? x : y;
+}
+KOKKOS_FORCEINLINE_FUNCTION double lane_fabs(double a) { return kmath::fabs(a); }
+KOKKOS_FORCEINLINE_FUNCTION DoublePair lane_fabs(const DoublePair& a) { return pair_fabs(a); }
+KOKKOS_FORCEINLINE_FUNCTION double lane_fmax(double a, double b) { return kmath::fmax(a, b); }
+KOKKOS_FORCEINLINE_FUNCTION DoublePair lane_fmax(const DoublePair& a, const DoublePair& b) {
+  return pair_fmax(a, b);
+}
 
 /// The IEEE-754 bits of x (a bit cast: memcpy is valid in host and device code).
 KOKKOS_INLINE_FUNCTION std::uint64_t double_bits(double x) {

@@ -526,6 +526,93 @@ void pico_forces_match_cml_air(const std::string& run, const std::string& rail) 
               st.seconds);
 }
 
+// ------------------------------------------------------------ face-flux kernel
+// The face-flux kernel (host rows: the power law's faces in DoublePair lanes) gives, face by
+// face, the same bits as the per-face function, for every flow-factor kind and both
+// directions, over values that put the Fukui-Kaneko argument inside and outside its table
+// (a lane of each kind in one pair), the Peclet number on both sides of the power law's
+// cut-off at 10, both flow directions and odd and even row lengths.
+void face_flux_kernel_matches_per_face_function() {
+  const int nx = 9, ny = 12;  // y-faces 1..11 (odd count), x-faces 0..11 (even count)
+  auto fill = [](View2D v, auto f) {
+    auto h = Kokkos::create_mirror_view(v);
+    for (int i = 0; i < static_cast<int>(v.extent(0)); ++i)
+      for (int j = 0; j < static_cast<int>(v.extent(1)); ++j) h(i, j) = f(i, j);
+    Kokkos::deep_copy(v, h);
+  };
+  auto wave = [](int i, int j, double a, double b) {
+    return a + b * std::sin(1.7 * i + 2.3 * j + 0.4 * i * j);
+  };
+  View2D P("P", nx, ny), hx("hx", nx + 1, ny), hy("hy", nx, ny + 1);
+  View2D lx("lx", nx + 1, ny), ly("ly", nx, ny + 1), nlx("nlx", nx + 1, ny), nly("nly", nx, ny + 1);
+  View2D gx("gx", nx + 1, ny), gy("gy", nx, ny + 1);
+  fill(P, [&](int i, int j) { return wave(i, j, 2.0, 1.5); });
+  // spacing (m, scaled by inv_hm = 1e8): 1e-16 m (the FK argument below its table), 5e-10 ..
+  // 2e-7 m (Pe from above 10 to far below) and 1e-4 m (above the table)
+  fill(hx, [&](int i, int j) { return (i + j) % 5 == 0 ? 1e-16 : 1e-8 * std::exp(wave(i, j, 0.0, 3.0)); });
+  fill(hy, [&](int i, int j) { return (i * j) % 7 == 3 ? 1e-4 : 1e-8 * std::exp(wave(j, i, 0.0, 3.0)); });
+  fill(lx, [&](int i, int j) { return wave(i, j, 0.0, 300.0); });
+  fill(ly, [&](int i, int j) { return wave(j, i, 0.0, 300.0); });
+  fill(nlx, [&](int i, int j) { return wave(i, j, 0.03, 0.02); });
+  fill(nly, [&](int i, int j) { return wave(j, i, 0.03, 0.02); });
+  fill(gx, [&](int i, int j) { return wave(i, j, 1.0, 0.5); });
+  fill(gy, [&](int i, int j) { return wave(j, i, 1.0, 0.5); });
+  const SlipModel slips[3] = {SlipModel::Continuum, SlipModel::SecondOrder, SlipModel::FukuiKaneko};
+  for (SlipModel slip : slips) {
+    const FlowFactor ff = make_flow_factor(slip, 0.06);
+    for (bool newton : {true, false}) {
+      ReynoldsFaceFluxes f;
+      f.ff = ff.device;
+      f.P = P;
+      f.h_xf = hx;
+      f.h_yf = hy;
+      f.lam_x = lx;
+      f.lam_y = ly;
+      f.len_x = nlx;
+      f.len_y = nly;
+      f.geo_x = gx;
+      f.geo_y = gy;
+      for (View2D* v : {&f.Jx, &f.dLx, &f.dRx}) *v = View2D("Jx", nx + 1, ny);
+      for (View2D* v : {&f.Jy, &f.dLy, &f.dRy}) *v = View2D("Jy", nx, ny + 1);
+      f.inv_hm = 1e8;
+      f.nx = nx;
+      f.ny = ny;
+      f.scheme = kPowerLaw;
+      f.newton = newton;
+      with_face_flux_instance(kPowerLaw, ff.device.kind, [&](auto s, auto k) {
+        for_nodes("test::face_fluxes", nx + 1, ny + 1,
+                  ReynoldsFaceFluxesFor<decltype(s)::value, decltype(k)::value>{f});
+      });
+      Kokkos::fence();
+      auto H = [](const View2D& v) { return Kokkos::create_mirror_view_and_copy(HostSpace(), v); };
+      auto hP = H(P), hhx = H(hx), hhy = H(hy), hlx = H(lx), hly = H(ly), hnx = H(nlx), hny = H(nly),
+           hgx = H(gx), hgy = H(gy);
+      auto hJx = H(f.Jx), hdLx = H(f.dLx), hdRx = H(f.dRx), hJy = H(f.Jy), hdLy = H(f.dLy),
+           hdRy = H(f.dRy);
+      int faces = 0, out_of_table = 0;
+      for (int dir = 0; dir < 2; ++dir)
+        for (int i = 0; i <= nx; ++i)
+          for (int j = 0; j <= ny; ++j) {
+            const bool xf = dir == 0;
+            if (xf ? !(i >= 1 && i < nx && j < ny) : !(j >= 1 && j < ny && i < nx)) continue;
+            const double PL = xf ? hP(i - 1, j) : hP(i, j - 1), PR = hP(i, j);
+            const double h = xf ? hhx(i, j) : hhy(i, j);
+            double J, dL, dR;
+            reynolds_face_flux(ff.device, kPowerLaw, newton, PL, PR, h * 1e8,
+                               xf ? hlx(i, j) : hly(i, j), xf ? hnx(i, j) : hny(i, j),
+                               xf ? hgx(i, j) : hgy(i, j), J, dL, dR);
+            EXPECT_EQ(J, xf ? hJx(i, j) : hJy(i, j)) << dir << " " << i << " " << j;
+            EXPECT_EQ(dL, xf ? hdLx(i, j) : hdLy(i, j)) << dir << " " << i << " " << j;
+            EXPECT_EQ(dR, xf ? hdRx(i, j) : hdRy(i, j)) << dir << " " << i << " " << j;
+            ++faces;
+            out_of_table += h < 1e-15 || h > 1e-5;
+          }
+      EXPECT_EQ(faces, (nx - 1) * ny + nx * (ny - 1));
+      EXPECT_GT(out_of_table, 10);
+    }
+  }
+}
+
 // ------------------------------------------------------------ CML's face rule
 // The face flux with CML's rule (kernels/reynolds_stencil.hpp): without slip (Q̂ = 1) and
 // without a bearing number it is J = geo P_f ((1 - w) H_lo^3 + w H_hi^3) (P_L - P_R) exactly,
@@ -721,6 +808,7 @@ TEST(Reynolds2D, PicoForcesMatchCmlAir) {
   LIFTOFF_REQUIRE_SHARED(rail, "reference/cml-samples/pico/rail.dat");
   pico_forces_match_cml_air(run, rail);
 }
+TEST(Reynolds2D, FaceFluxKernelMatchesPerFaceFunction) { face_flux_kernel_matches_per_face_function(); }
 TEST(Reynolds2D, CmlFaceRuleFlux) { cml_face_rule_flux(); }
 TEST(Reynolds2D, CmlFaceRuleSolver) { cml_face_rule_solver(); }
 TEST(Reynolds2D, ErrorsNameWhereAndWhen) { errors_name_where_and_when(); }
