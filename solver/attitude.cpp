@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "kernels/reynolds_stencil.hpp"
 #include "solver/error.hpp"
 
 namespace liftoff {
@@ -346,6 +347,15 @@ void AttitudeSolver::set_reynolds_tolerance(double tolerance, bool quadratic_sto
 }
 
 void AttitudeSolver::set_pressure(ConstView2D P) { Kokkos::deep_copy(impl_->P, P); }
+
+void AttitudeSolver::set_pressure_extrapolated(ConstView2D P_n, ConstView2D P_nm1, double w) {
+  const View2D P = impl_->P;
+  LIFTOFF_REQUIRE(P_n.extent(0) == P.extent(0) && P_n.extent(1) == P.extent(1) &&
+                      P_nm1.extent(0) == P.extent(0) && P_nm1.extent(1) == P.extent(1),
+                  "AttitudeSolver::set_pressure_extrapolated: fields of the wrong shape");
+  for_nodes("liftoff::takeoff::extrapolate_pressure", static_cast<int>(P.extent(0)),
+            static_cast<int>(P.extent(1)), ReynoldsExtrapolate{P, P_n, P_nm1, w});
+}
 
 void AttitudeSolver::refresh_hierarchy() { impl_->rey.refresh_hierarchy(); }
 void AttitudeSolver::set_max_iterations(int n) { impl_->opt.max_iterations = std::max(1, n); }

@@ -155,6 +155,10 @@ class AttitudeSolver {
   void refresh_hierarchy();
   /// Sets the current pressure (the warm start of the next solve); P is (nx, ny), p / p_a.
   void set_pressure(ConstView2D P);
+  /// Sets the current pressure to the linear extrapolation from levels n - 1 and n,
+  /// max(P_n + w (P_n - P_nm1), P_n / 2) (kernels/reynolds_stencil.hpp, ReynoldsExtrapolate),
+  /// without a work field.
+  void set_pressure_extrapolated(ConstView2D P_n, ConstView2D P_nm1, double w);
   /// Newton iteration limit of the next solves (AttitudeOptions::max_iterations).
   void set_max_iterations(int n);
   int max_iterations() const;

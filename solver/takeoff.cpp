@@ -3,6 +3,7 @@
 #include "solver/takeoff.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -13,7 +14,6 @@
 #include <limits>
 #include <sstream>
 
-#include "kernels/reynolds_stencil.hpp"
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
 #include "solver/file_io.hpp"
@@ -222,7 +222,7 @@ class TakeoffRun {
   double t_ = 0.0, dt_ = 0.0, dt_prev_ = 0.0;
   bool have_prev_level_ = false;  // P_nm1_ / h_nm1_ valid (BDF2)
   View2D P_n_, P_nm1_, h_n_, h_nm1_;
-  View2D P_guess_, h_xf_, h_yf_;  // work: the extrapolated warm start, face spacings
+  View2D h_xf_, h_yf_;  // work: face spacings
   Eigen::Matrix3d Kb_ = Eigen::Matrix3d::Zero();  // bearing step stiffness -dQ/dq
   double kb_dt_ = 0.0;
   bool have_kb_ = false;
@@ -281,7 +281,6 @@ void TakeoffRun::setup() {
   P_nm1_ = View2D("liftoff::takeoff::P_nm1", nx_, ny_);
   h_n_ = View2D("liftoff::takeoff::h_n", nx_, ny_);
   h_nm1_ = View2D("liftoff::takeoff::h_nm1", nx_, ny_);
-  P_guess_ = View2D("liftoff::takeoff::P_guess", nx_, ny_);
   h_xf_ = View2D("liftoff::takeoff::h_xface", nx_ + 1, ny_);
   h_yf_ = View2D("liftoff::takeoff::h_yface", nx_, ny_ + 1);
   const std::string text = write_case_toml(c_);
@@ -422,9 +421,7 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
   solver_.set_disk_rpm(rpm1);
   // warm start: the pressure extrapolated linearly from levels n-1 and n
   if (have_prev_level_) {
-    for_nodes("liftoff::takeoff::extrapolate_pressure", nx_, ny_,
-              ReynoldsExtrapolate{P_guess_, P_n_, P_nm1_, dt / dt_prev_});
-    solver_.set_pressure(P_guess_);
+    solver_.set_pressure_extrapolated(P_n_, P_nm1_, dt / dt_prev_);
   } else {
     solver_.set_pressure(P_n_);
   }
@@ -468,8 +465,10 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
           dt_ = std::min(dyn_.dt_max_s, dt * std::clamp(grow, 0.5, 2.0));
         }
         if (t1 == dyn_.start_time_s) dt_ = std::min(dt_, dyn_.dt_s);  // resolve the start-up
-        Kokkos::deep_copy(P_nm1_, P_n_);
-        Kokkos::deep_copy(h_nm1_, h_n_);
+        // level n becomes n - 1 by swapping the handles (members only hold them; each step's
+        // TransientHistory takes them afresh); level n is then overwritten whole
+        std::swap(P_nm1_, P_n_);
+        std::swap(h_nm1_, h_n_);
         Kokkos::deep_copy(P_n_, solver_.pressure());
         last_att_ = attitude_of(eta1);
         compute_spacing(solver_.clearance(), last_att_, h_n_, h_xf_, h_yf_);  // at eta1
