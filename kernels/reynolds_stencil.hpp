@@ -330,17 +330,24 @@ struct ReynoldsAssemble {
 
   /// A node without a Dirichlet condition. Interior: known to have all four faces (0 < i <
   /// nx - 1, 0 < j < ny - 1), so the face tests fold away (the same operations otherwise).
-  template <bool Interior>
+  /// Flags 0 reads `assemble` and `sq0 != 0` at run time; kFixedFlags + kAssembleFlag /
+  /// kSqueezeFlag fixes them at compile time (they must match), so that the row's loop has no
+  /// branch and vectorises.
+  static constexpr int kFixedFlags = 1, kAssembleFlag = 2, kSqueezeFlag = 4;
+  template <bool Interior, int Flags = 0>
   KOKKOS_FORCEINLINE_FUNCTION void node(const int i, const int j) const {
+    constexpr bool fixed = (Flags & kFixedFlags) != 0;
+    const bool assemble_ = fixed ? (Flags & kAssembleFlag) != 0 : assemble;
+    const bool squeeze = fixed ? (Flags & kSqueezeFlag) != 0 : sq0 != 0.0;
     const bool north = Interior || j + 1 < ny, south = Interior || j > 0;
     // east face (x-face i+1): flux from P to E, outward; west face (x-face i): inward
     double res = Jx(i + 1, j) - Jx(i, j);
     if (north) res += Jy(i, j + 1);  // north face (y-face j+1)
     if (south) res -= Jy(i, j);      // south face (y-face j)
-    const double Hc = sq0 != 0.0 ? h_cv(i, j) * inv_hm : 0.0;
-    if (sq0 != 0.0) res += sq0 * area(i, j) * Hc * P(i, j) - sold(i, j);
+    const double Hc = squeeze ? h_cv(i, j) * inv_hm : 0.0;
+    if (squeeze) res += sq0 * area(i, j) * Hc * P(i, j) - sold(i, j);
     R(i, j) = res;
-    if (!assemble) return;
+    if (!assemble_) return;
     double ap = dLx(i + 1, j) - dRx(i, j), an = 0.0, as = 0.0;
     if (north) {
       ap += dLy(i, j + 1);
@@ -350,7 +357,7 @@ struct ReynoldsAssemble {
       ap -= dRy(i, j);
       as = dLy(i, j);
     }
-    if (sq0 != 0.0) ap += sq0 * area(i, j) * Hc;
+    if (squeeze) ap += sq0 * area(i, j) * Hc;
     aP(i, j) = ap;
     aE(i, j) = -dRx(i + 1, j);
     aW(i, j) = dLx(i, j);
@@ -366,8 +373,21 @@ struct ReynoldsAssemble {
       return;
     }
     (*this)(i, 0);
-    for (int j = 1; j + 1 < ny; ++j) node<true>(i, j);
+    if (assemble && sq0 != 0.0)
+      interior_run<kFixedFlags | kAssembleFlag | kSqueezeFlag>(i);
+    else if (assemble)
+      interior_run<kFixedFlags | kAssembleFlag>(i);
+    else
+      interior_run<0>(i);
     (*this)(i, ny - 1);
+  }
+
+  /// The interior nodes of row i (node<true, Flags>).
+  template <int Flags>
+  KOKKOS_FORCEINLINE_FUNCTION void interior_run(const int i) const {
+    // each node reads the face fluxes and writes only its own entries
+    LIFTOFF_INDEPENDENT_ITERATIONS
+    for (int j = 1; j + 1 < ny; ++j) node<true, Flags>(i, j);
   }
 };
 
