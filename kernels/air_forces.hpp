@@ -52,25 +52,63 @@ struct AirShearRows {
   View2D rows;               ///< (ny, kAsColumns)
   double pa = 101325.0, mu = 0.0, slip = 0.0;
   DiskMotion disk;
-  int nx = 0;
-  KOKKOS_INLINE_FUNCTION void operator()(const int j) const {
-    double fx = 0.0, fy = 0.0;
-    const double dyj = wy(j);
-    const double ux = disk.u_x(yn(j));
+  int nx = 0, ny = 0;
+
+  /// Work items over ny columns: column 0 alone, then the pairs (1, 2), (3, 4), ... (the last
+  /// one alone when ny is even).
+  static int work_items(int ny) { return ny < 1 ? 0 : 1 + ny / 2; }
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int k) const {
+    if (k == 0)
+      columns<double>(0);
+    else if (2 * k < ny)
+      columns<DoublePair>(2 * k - 1);
+    else if (2 * k - 1 < ny)
+      columns<double>(2 * k - 1);
+  }
+
+  /// Column j (T = double) or columns j and j + 1 (T = DoublePair, j >= 1), each summed in
+  /// its own order with the same operations.
+  template <class T>
+  KOKKOS_INLINE_FUNCTION void columns(const int j) const {
+    constexpr bool two = !std::is_same<T, double>::value;
+    auto lanes = [&](auto f) -> T {  // f(j) (and f(j + 1))
+      if constexpr (two)
+        return pair_of(f(j), f(j + 1));
+      else
+        return f(j);
+    };
+    auto at = [&](const ConstView2D& v, const int i, const int dj) {
+      return lanes([&](const int c) { return v(i, c - dj); });
+    };
+    const T c = lanes_of<T>(-0.5), pa_ = lanes_of<T>(pa), mu_ = lanes_of<T>(mu),
+            slip_ = lanes_of<T>(slip);
+    T fx = lanes_of<T>(0.0), fy = lanes_of<T>(0.0);
+    const T dyj = lanes([&](const int c) { return wy(c); });
+    const T ux = lanes([&](const int c) { return disk.u_x(yn(c)); });
     for (int i = 1; i < nx; ++i) {
-      const double dx = xn(i) - xn(i - 1), h = hx(i, j);
-      fx += -0.5 * h * (P(i, j) - P(i - 1, j)) * pa * dyj + mu * ux * dx * dyj / (h + slip);
+      const T dx = lanes_of<T>(xn(i) - xn(i - 1)), h = at(hx, i, 0);
+      fx = fx + (c * h * (at(P, i, 0) - at(P, i - 1, 0)) * pa_ * dyj +
+                 mu_ * ux * dx * dyj / (h + slip_));
     }
     if (j >= 1) {
-      const double dy = yn(j) - yn(j - 1);
+      const T dy = lanes([&](const int c) { return yn(c) - yn(c - 1); });
       for (int i = 0; i < nx; ++i) {
-        const double dxi = wx(i), h = hy(i, j);
-        const double vy = disk.u_y(xn(i));
-        fy += -0.5 * h * (P(i, j) - P(i, j - 1)) * pa * dxi + mu * vy * dxi * dy / (h + slip);
+        const T dxi = lanes_of<T>(wx(i)), h = at(hy, i, 0);
+        const T vy = lanes_of<T>(disk.u_y(xn(i)));
+        fy = fy + (c * h * (at(P, i, 0) - at(P, i, 1)) * pa_ * dxi +
+                   mu_ * vy * dxi * dy / (h + slip_));
       }
     }
-    rows(j, kAsForceX) = fx;
-    rows(j, kAsForceY) = fy;
+    if constexpr (two) {
+      rows(j, kAsForceX) = fx.first();
+      rows(j, kAsForceY) = fy.first();
+      rows(j + 1, kAsForceX) = fx.second();
+      rows(j + 1, kAsForceY) = fy.second();
+    } else {
+      rows(j, kAsForceX) = fx;
+      rows(j, kAsForceY) = fy;
+    }
   }
 };
 

@@ -613,7 +613,8 @@ AirShear AirShearReducer::reduce(ConstView2D P, ConstView2D h_xface, ConstView2D
   k.slip = slip_;
   k.disk = disk_motion(op, L_, W_);
   k.nx = nx_;
-  Kokkos::parallel_for("liftoff::AirShear::rows", RangePolicy(0, ny_), k);
+  k.ny = ny_;
+  Kokkos::parallel_for("liftoff::AirShear::rows", RangePolicy(0, AirShearRows::work_items(ny_)), k);
   Kokkos::deep_copy(h_rows_, rows_);
   AirShear s;
   for (int j = 0; j < ny_; ++j) {
