@@ -33,6 +33,14 @@ if(LIFTOFF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Math functions without errno and floating point without traps, for the host compilers: the
+# results are the same (no reassociation, no contraction, no change of any operation), but the
+# compiler may evaluate both sides of a branch over floating-point values and so vectorise more
+# loops. Not for nvcc_wrapper (device builds keep nvcc's defaults).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+  add_compile_options(-fno-math-errno -fno-trapping-math)
+endif()
+
 # ---------------------------------------------------------------- library
 add_library(liftoff STATIC)
 add_library(liftoff::liftoff ALIAS liftoff)
