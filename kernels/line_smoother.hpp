@@ -854,16 +854,56 @@ struct ProlongCorrection {
     x(i, j) = overwrite ? e : x(i, j) + e;
   }
   /// Row i whole (for_nodes on host backends): prolonged() with the row's coarse neighbours
-  /// found once.
+  /// found once; coarsened in y (cy = 2), the row runs in pairs of an even node (one coarse
+  /// neighbour in y) and an odd one (two), with the same sums.
   KOKKOS_INLINE_FUNCTION void row(const int i, const int) const {
     int il, ih;
     coarse_neighbours(i, nx, cx, il, ih);
+    if (cy == 2 && ny >= 2) {
+      if (ih != il)
+        coarsened_row<true>(i, il, ih);
+      else
+        coarsened_row<false>(i, il, ih);
+      return;
+    }
     for (int j = 0; j < ny; ++j) {
       int jl, jh;
       coarse_neighbours(j, ny, cy, jl, jh);
-      const double e = scale * prolonged_from(P, xc, i, j, il, ih, jl, jh);
-      x(i, j) = overwrite ? e : x(i, j) + e;
+      set(i, j, prolonged_from(P, xc, i, j, il, ih, jl, jh));
     }
+  }
+
+ private:
+  KOKKOS_FORCEINLINE_FUNCTION void set(const int i, const int j, const double p) const {
+    const double e = scale * p;
+    x(i, j) = overwrite ? e : x(i, j) + e;
+  }
+  /// prolonged_from(i, j, il, ih, J, J + Odd) (TwoI: ih != il), the terms in the same order.
+  template <bool TwoI, bool Odd>
+  KOKKOS_FORCEINLINE_FUNCTION double at(const int i, const int j, const int il, const int ih,
+                                        const int J) const {
+    double e = P.w00(i, j) * xc(il, J);
+    if (TwoI) e += P.w10(i, j) * xc(ih, J);
+    if (Odd) {
+      e += P.w01(i, j) * xc(il, J + 1);
+      if (TwoI) e += P.w11(i, j) * xc(ih, J + 1);
+    }
+    return e;
+  }
+  /// Row i with cy = 2: fine j = 2J has coarse neighbour J alone, j = 2J + 1 (< ny - 1) J and
+  /// J + 1, and the last node j = ny - 1 the last coarse node ny / 2 (coarse_neighbours).
+  template <bool TwoI>
+  KOKKOS_FORCEINLINE_FUNCTION void coarsened_row(const int i, const int il, const int ih) const {
+    int j = 0;
+    for (; j + 2 < ny; j += 2) {
+      set(i, j, at<TwoI, false>(i, j, il, ih, j / 2));
+      set(i, j + 1, at<TwoI, true>(i, j + 1, il, ih, j / 2));
+    }
+    if (j + 1 < ny) {  // an even node before the last
+      set(i, j, at<TwoI, false>(i, j, il, ih, j / 2));
+      ++j;
+    }
+    set(i, j, at<TwoI, false>(i, j, il, ih, ny / 2));  // j = ny - 1
   }
 };
 
