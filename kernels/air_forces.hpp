@@ -7,6 +7,25 @@
 
 namespace liftoff {
 
+/// f(j) for T = double, (f(j), f(j + 1)) for T = DoublePair: the value of one column or of two
+/// neighbouring ones.
+template <class T, class F>
+KOKKOS_FORCEINLINE_FUNCTION T column_lanes(const int j, const F& f) {
+  if constexpr (std::is_same<T, double>::value)
+    return f(j);
+  else
+    return pair_of(f(j), f(j + 1));
+}
+/// rows(j, c) = v (T = double), or rows(j, c), rows(j + 1, c) = v's lanes.
+KOKKOS_FORCEINLINE_FUNCTION void store_columns(const View2D& rows, int j, int c, double v) {
+  rows(j, c) = v;
+}
+KOKKOS_FORCEINLINE_FUNCTION void store_columns(const View2D& rows, int j, int c,
+                                               const DoublePair& v) {
+  rows(j, c) = v.first();
+  rows(j + 1, c) = v.second();
+}
+
 /// Columns of the per-row partial sums.
 enum AirForceColumn : int { kAfForce = 0, kAfPositive, kAfNegative, kAfFirstX, kAfFirstY, kAfColumns };
 
@@ -15,21 +34,42 @@ struct AirForceRows {
   ConstView1D x, y, wx, wy;      ///< CV centres (moment arms, m) and CV widths (m)
   View2D rows;                   ///< (ny, kAfColumns)
   double pa = 101325.0;
-  int nx = 0;
-  KOKKOS_INLINE_FUNCTION void operator()(const int j) const {
-    double f = 0.0, fp = 0.0, fn = 0.0, mx = 0.0, my = 0.0;
+  int nx = 0, ny = 0;
+
+  /// Work items over ny columns: the pairs (0, 1), (2, 3), ... (the last one alone when ny is
+  /// odd).
+  static int work_items(int ny) { return (ny + 1) / 2; }
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int k) const {
+    if (2 * k + 1 < ny)
+      columns<DoublePair>(2 * k);
+    else
+      columns<double>(2 * k);
+  }
+
+  /// Column j (T = double) or columns j and j + 1 (T = DoublePair), each summed in its own
+  /// order with the same operations (the positive and negative parts by a select: adding the
+  /// +0 of the other part leaves either sum as it was).
+  template <class T>
+  KOKKOS_INLINE_FUNCTION void columns(const int j) const {
+    const T zero = lanes_of<T>(0.0), one = lanes_of<T>(1.0), pa_ = lanes_of<T>(pa);
+    const T wyj = column_lanes<T>(j, [&](const int c) { return wy(c); });
+    const T yj = column_lanes<T>(j, [&](const int c) { return y(c); });
+    T f = zero, fp = zero, fn = zero, mx = zero, my = zero;
     for (int i = 0; i < nx; ++i) {
-      const double dF = (P(i, j) - 1.0) * pa * wx(i) * wy(j);
-      f += dF;
-      if (dF > 0.0) fp += dF; else fn += dF;
-      mx += dF * x(i);
-      my += dF * y(j);
+      const T dF = (column_lanes<T>(j, [&](const int c) { return P(i, c); }) - one) * pa_ *
+                   lanes_of<T>(wx(i)) * wyj;
+      f = f + dF;
+      fp = fp + select_greater(dF, zero, dF, zero);
+      fn = fn + select_greater(dF, zero, zero, dF);
+      mx = mx + dF * lanes_of<T>(x(i));
+      my = my + dF * yj;
     }
-    rows(j, kAfForce) = f;
-    rows(j, kAfPositive) = fp;
-    rows(j, kAfNegative) = fn;
-    rows(j, kAfFirstX) = mx;
-    rows(j, kAfFirstY) = my;
+    store_columns(rows, j, kAfForce, f);
+    store_columns(rows, j, kAfPositive, fp);
+    store_columns(rows, j, kAfNegative, fn);
+    store_columns(rows, j, kAfFirstX, mx);
+    store_columns(rows, j, kAfFirstY, my);
   }
 };
 
@@ -71,13 +111,7 @@ struct AirShearRows {
   /// its own order with the same operations.
   template <class T>
   KOKKOS_INLINE_FUNCTION void columns(const int j) const {
-    constexpr bool two = !std::is_same<T, double>::value;
-    auto lanes = [&](auto f) -> T {  // f(j) (and f(j + 1))
-      if constexpr (two)
-        return pair_of(f(j), f(j + 1));
-      else
-        return f(j);
-    };
+    auto lanes = [&](const auto& f) { return column_lanes<T>(j, f); };
     auto at = [&](const ConstView2D& v, const int i, const int dj) {
       return lanes([&](const int c) { return v(i, c - dj); });
     };
@@ -100,15 +134,8 @@ struct AirShearRows {
                    mu_ * vy * dxi * dy / (h + slip_));
       }
     }
-    if constexpr (two) {
-      rows(j, kAsForceX) = fx.first();
-      rows(j, kAsForceY) = fy.first();
-      rows(j + 1, kAsForceX) = fx.second();
-      rows(j + 1, kAsForceY) = fy.second();
-    } else {
-      rows(j, kAsForceX) = fx;
-      rows(j, kAsForceY) = fy;
-    }
+    store_columns(rows, j, kAsForceX, fx);
+    store_columns(rows, j, kAsForceY, fy);
   }
 };
 

@@ -555,8 +555,8 @@ void AirForceReducer::setup(const Grid& grid, double ambient_pressure_Pa) {
 AirForces AirForceReducer::reduce(ConstView2D P, double x_g_m, double y_g_m) const {
   LIFTOFF_REQUIRE(static_cast<int>(P.extent(0)) == nx_ && static_cast<int>(P.extent(1)) == ny_,
                   "AirForceReducer: P has the wrong shape (call setup with the same grid)");
-  AirForceRows k{P, x_, y_, wx_, wy_, rows_, pa_, nx_};
-  Kokkos::parallel_for("liftoff::AirForces::rows", RangePolicy(0, ny_), k);
+  AirForceRows k{P, x_, y_, wx_, wy_, rows_, pa_, nx_, ny_};
+  Kokkos::parallel_for("liftoff::AirForces::rows", RangePolicy(0, AirForceRows::work_items(ny_)), k);
   Kokkos::deep_copy(h_rows_, rows_);
   double s[kAfColumns] = {0, 0, 0, 0, 0};
   for (int j = 0; j < ny_; ++j)
