@@ -225,8 +225,8 @@ struct ContactReduceFunctor {
   }
 
   /// Row i. Inside the table (the cells that matter) the loop does the lookup and the sums
-  /// with no other test; the non-finite check runs only outside it (a table cell's separation
-  /// is finite). Cells below the table (deep interference, h < h_lo) take a second pass over
+  /// with no other test, above it only the check for NaN and +inf (a table cell's separation
+  /// is finite, one below the table can only be -inf). Cells below the table (deep interference, h < h_lo) take a second pass over
   /// the row, only where the row has one, so that the main loop stays small. The sums pair
   /// up: (force, area) and (roll arm, spacing).
   KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
@@ -247,17 +247,18 @@ struct ContactReduceFunctor {
         ++count;
       }
     };
+    constexpr double kMax = 1.7976931348623157e308;  // the largest finite double
     for (int j = 0; j < ny; ++j) {
       const double d = spacing_m(i, j);
       const double h = d * inv_sigma;
-      if (h < h_hi && !(h < h_lo)) {
-        add(j, contact_table(coef, p, h), d);
+      if (!(h < h_hi)) {  // above the table (or NaN): no contact
+        if (!(d <= kMax)) ++bad;  // NaN or +inf
+        if (WritePressure) pressure_Pa(i, j) = 0.0;
+      } else if (h < h_lo) {  // below the table: the second pass
+        if (!(d >= -kMax)) ++bad;  // -inf
+        deep = true;
       } else {
-        if (!kmath::isfinite(d)) ++bad;
-        if (h < h_hi)
-          deep = true;  // below the table: the second pass
-        else if (WritePressure)
-          pressure_Pa(i, j) = 0.0;  // above the table (or NaN): no contact
+        add(j, contact_table(coef, p, h), d);
       }
     }
     if (deep) {
