@@ -226,9 +226,9 @@ struct ContactReduceFunctor {
 
   /// Row i. Inside the table (the cells that matter) the loop does the lookup and the sums
   /// with no other test, above it only the check for NaN and +inf (a table cell's separation
-  /// is finite, one below the table can only be -inf). Cells below the table (deep interference, h < h_lo) take a second pass over
-  /// the row, only where the row has one, so that the main loop stays small. The sums pair
-  /// up: (force, area) and (roll arm, spacing).
+  /// is finite, one below the table can only be -inf). Cells below the table (deep
+  /// interference, h < h_lo) take a second pass over the row, only where the row has one, so
+  /// that the main loop stays small. The sums pair up: (force, area) and (roll arm, spacing).
   KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
     const int ny = static_cast<int>(spacing_m.extent(1));
     const double inv_sigma = s.inv_sigma, h_lo = p.h_lo, h_hi = p.h_hi;
@@ -247,15 +247,14 @@ struct ContactReduceFunctor {
         ++count;
       }
     };
-    constexpr double kMax = 1.7976931348623157e308;  // the largest finite double
     for (int j = 0; j < ny; ++j) {
       const double d = spacing_m(i, j);
       const double h = d * inv_sigma;
       if (!(h < h_hi)) {  // above the table (or NaN): no contact
-        if (!(d <= kMax)) ++bad;  // NaN or +inf
+        if (!(d <= kmath::kFiniteMax)) ++bad;  // NaN or +inf
         if (WritePressure) pressure_Pa(i, j) = 0.0;
       } else if (h < h_lo) {  // below the table: the second pass
-        if (!(d >= -kMax)) ++bad;  // -inf
+        if (!(d >= -kmath::kFiniteMax)) ++bad;  // -inf
         deep = true;
       } else {
         add(j, contact_table(coef, p, h), d);

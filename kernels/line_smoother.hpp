@@ -159,7 +159,7 @@ struct LineFactor {
         const double ak = -alo[p];
         const double pivot = first ? ap[p] : ap[p] - ak * gam[m];
         const double size = kmath::fabs(pivot);  // NaN fails both tests below, inf the second
-        const bool good = size > 0.0 && size <= 1.7976931348623157e308;  // DBL_MAX
+        const bool good = size > 0.0 && size <= kmath::kFiniteMax;
         bad[m] = good ? (first ? 0.0 : bad[m]) : 1.0;
         const double inv = 1.0 / pivot;
         gam[m] = hi ? -ahi[p] * inv : 0.0;

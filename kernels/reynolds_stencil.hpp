@@ -460,8 +460,7 @@ struct ReynoldsBadCount {
   ConstView2D P;
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {
     const double p = P(i, j);
-    // not positive, NaN or +inf (a positive finite p is at most the largest double)
-    if (!(p > 0.0 && p <= 1.7976931348623157e308)) ++n;
+    if (!(p > 0.0 && p <= kmath::kFiniteMax)) ++n;  // not positive, NaN or +inf
   }
 };
 

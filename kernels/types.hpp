@@ -134,6 +134,8 @@ KOKKOS_INLINE_FUNCTION double fabs(double x) { return km::fabs(x); }
 KOKKOS_INLINE_FUNCTION double erfc(double x) { return km::erfc(x); }
 KOKKOS_INLINE_FUNCTION double floor(double x) { return km::floor(x); }
 KOKKOS_INLINE_FUNCTION bool isfinite(double x) { return km::isfinite(x); }
+/// The largest finite double (DBL_MAX): x <= kFiniteMax is false for NaN and +inf.
+constexpr double kFiniteMax = 1.7976931348623157e308;
 KOKKOS_INLINE_FUNCTION double fmin(double a, double b) { return a < b ? a : b; }
 KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
 }  // namespace kmath

@@ -3,7 +3,6 @@
 #include "solver/takeoff.hpp"
 
 #include <algorithm>
-#include <utility>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "solver/case_io.hpp"
 #include "solver/error.hpp"
