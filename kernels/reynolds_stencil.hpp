@@ -92,6 +92,22 @@ KOKKOS_FORCEINLINE_FUNCTION void face_flux_tail(bool newton, const T& PL, const 
   }
 }
 
+/// reynolds_face_flux with the mean face rule, for one face (T = double) or two at once
+/// (T = DoublePair lanes, the power law only: the same operations per lane, so the same bits as
+/// two calls).
+template <int Scheme, int Kind, class T>
+KOKKOS_FORCEINLINE_FUNCTION void face_flux_mean(const FlowFactorDevice& ff, bool newton,
+                                                const T& PL, const T& PR, const T& Hf,
+                                                const T& lam, const T& len, const T& geo, T& J,
+                                                T& dJdL, T& dJdR) {
+  const T Pf = lanes_of<T>(0.5) * (PL + PR);
+  T q, g;
+  ff.evaluate_as<Kind>(Pf * Hf, q, g);
+  const T H3 = Hf * Hf * Hf;
+  const T D = geo * q * Pf * H3;
+  face_flux_tail<Scheme>(newton, PL, PR, lam * Hf * len, D, geo, g, H3, J, dJdL, dJdR);
+}
+
 /// Flux from L to R through one face and its derivatives, for scheme code Scheme and flow
 /// factor kind Kind (FlowFactorModel::evaluate_as).
 /// lam: bearing number normal to the face; len: face length; geo = len / delta (nondim.).
@@ -107,42 +123,21 @@ KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, 
                                                     double& dJdL, double& dJdR,
                                                     bool extremes = false, double Hlo = 0.0,
                                                     double Hhi = 0.0, double w_hi = 0.5) {
-  const double Pf = 0.5 * (PL + PR);
-  double q, g, H3, D;
   if (!extremes) {
-    ff.evaluate_as<Kind>(Pf * Hf, q, g);
-    H3 = Hf * Hf * Hf;
-    D = geo * q * Pf * H3;
-  } else {
-    double q1, g1, q2, g2;
-    ff.evaluate_as<Kind>(Pf * Hlo, q1, g1);
-    ff.evaluate_as<Kind>(Pf * Hhi, q2, g2);
-    const double l3 = Hlo * Hlo * Hlo, u3 = Hhi * Hhi * Hhi;
-    // written as q H3 with H3 = 1 so that the Newton term below, g H3, is the mean of g H^3
-    q = (1.0 - w_hi) * q1 * l3 + w_hi * q2 * u3;
-    g = (1.0 - w_hi) * g1 * l3 + w_hi * g2 * u3;
-    H3 = 1.0;
-    D = geo * q * Pf;
+    face_flux_mean<Scheme, Kind>(ff, newton, PL, PR, Hf, lam, len, geo, J, dJdL, dJdR);
+    return;
   }
-  face_flux_tail<Scheme>(newton, PL, PR, lam * Hf * len, D, geo, g, H3, J, dJdL, dJdR);
-}
-
-/// reynolds_face_flux (mean face rule) of two faces at once (DoublePair lanes, the power law
-/// only): the same operations per lane, so the same bits as two calls.
-template <int Scheme, int Kind>
-KOKKOS_FORCEINLINE_FUNCTION void reynolds_face_flux(const FlowFactorDevice& ff, bool newton,
-                                                    const DoublePair& PL, const DoublePair& PR,
-                                                    const DoublePair& Hf, const DoublePair& lam,
-                                                    const DoublePair& len, const DoublePair& geo,
-                                                    DoublePair& J, DoublePair& dJdL,
-                                                    DoublePair& dJdR) {
-  static_assert(Scheme == kPowerLaw, "face pairs are written for the power law");
-  const DoublePair Pf = splat(0.5) * (PL + PR);
-  DoublePair q, g;
-  ff.evaluate_as<Kind>(Pf * Hf, q, g);
-  const DoublePair H3 = Hf * Hf * Hf;
-  const DoublePair D = geo * q * Pf * H3;
-  face_flux_tail<Scheme>(newton, PL, PR, lam * Hf * len, D, geo, g, H3, J, dJdL, dJdR);
+  const double Pf = 0.5 * (PL + PR);
+  double q1, g1, q2, g2;
+  ff.evaluate_as<Kind>(Pf * Hlo, q1, g1);
+  ff.evaluate_as<Kind>(Pf * Hhi, q2, g2);
+  const double l3 = Hlo * Hlo * Hlo, u3 = Hhi * Hhi * Hhi;
+  // written as q H3 with H3 = 1 so that the Newton term in face_flux_tail, g H3, is the mean
+  // of g H^3
+  const double q = (1.0 - w_hi) * q1 * l3 + w_hi * q2 * u3;
+  const double g = (1.0 - w_hi) * g1 * l3 + w_hi * g2 * u3;
+  face_flux_tail<Scheme>(newton, PL, PR, lam * Hf * len, geo * q * Pf, geo, g, 1.0, J, dJdL,
+                         dJdR);
 }
 
 /// Calls f(std::integral_constant<int, Scheme>(), std::integral_constant<int, Kind>()) for a
@@ -246,7 +241,7 @@ struct ReynoldsFaceFluxes {
     constexpr bool xf = Dir == 0;
     const double* PLp = xf ? &P(i - 1, j) : &P(i, j - 1);
     DoublePair J, dL, dR;
-    reynolds_face_flux<Scheme, Kind>(
+    face_flux_mean<Scheme, Kind>(
         ff, newton, load_pair(PLp), load_pair(&P(i, j)),
         splat(inv_hm) * load_pair(xf ? &h_xf(i, j) : &h_yf(i, j)),
         load_pair(xf ? &lam_x(i, j) : &lam_y(i, j)), load_pair(xf ? &len_x(i, j) : &len_y(i, j)),
