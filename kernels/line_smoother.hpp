@@ -878,32 +878,23 @@ struct ProlongCorrection {
     const double e = scale * p;
     x(i, j) = overwrite ? e : x(i, j) + e;
   }
-  /// prolonged_from(i, j, il, ih, J, J + Odd) (TwoI: ih != il), the terms in the same order.
-  template <bool TwoI, bool Odd>
-  KOKKOS_FORCEINLINE_FUNCTION double at(const int i, const int j, const int il, const int ih,
-                                        const int J) const {
-    double e = P.w00(i, j) * xc(il, J);
-    if (TwoI) e += P.w10(i, j) * xc(ih, J);
-    if (Odd) {
-      e += P.w01(i, j) * xc(il, J + 1);
-      if (TwoI) e += P.w11(i, j) * xc(ih, J + 1);
-    }
-    return e;
-  }
   /// Row i with cy = 2: fine j = 2J has coarse neighbour J alone, j = 2J + 1 (< ny - 1) J and
   /// J + 1, and the last node j = ny - 1 the last coarse node ny / 2 (coarse_neighbours).
+  /// TwoI: ih != il (passing il for ih otherwise lets the compiler fold that test away).
   template <bool TwoI>
-  KOKKOS_FORCEINLINE_FUNCTION void coarsened_row(const int i, const int il, const int ih) const {
+  KOKKOS_FORCEINLINE_FUNCTION void coarsened_row(const int i, const int il, const int ih_) const {
+    const int ih = TwoI ? ih_ : il;
     int j = 0;
     for (; j + 2 < ny; j += 2) {
-      set(i, j, at<TwoI, false>(i, j, il, ih, j / 2));
-      set(i, j + 1, at<TwoI, true>(i, j + 1, il, ih, j / 2));
+      const int J = j / 2;
+      set(i, j, prolonged_from(P, xc, i, j, il, ih, J, J));
+      set(i, j + 1, prolonged_from(P, xc, i, j + 1, il, ih, J, J + 1));
     }
     if (j + 1 < ny) {  // an even node before the last
-      set(i, j, at<TwoI, false>(i, j, il, ih, j / 2));
+      set(i, j, prolonged_from(P, xc, i, j, il, ih, j / 2, j / 2));
       ++j;
     }
-    set(i, j, at<TwoI, false>(i, j, il, ih, ny / 2));  // j = ny - 1
+    set(i, j, prolonged_from(P, xc, i, j, il, ih, ny / 2, ny / 2));  // j = ny - 1
   }
 };
 
