@@ -143,9 +143,9 @@ KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
 /// Two doubles operated on together, lane by lane (the pressure and area cubics of the contact
 /// table, two faces of the face-flux kernel, two columns of the air-force rows): one SSE2
 /// instruction per operation through GCC/Clang's vector extension on host compilers, a plain
-/// pair elsewhere (devices, other compilers). Each lane
-/// does the same IEEE operations either way, so the results are the same bits
-/// (-DLIFTOFF_NO_VECTOR_PAIR forces the plain pair, to check that).
+/// pair elsewhere (devices, other compilers). Each lane does the same IEEE operations either
+/// way, so the results are the same bits (-DLIFTOFF_NO_VECTOR_PAIR forces the plain pair, to
+/// check that).
 #if !defined(LIFTOFF_NO_VECTOR_PAIR) && defined(__GNUC__) && !defined(__CUDACC__) && \
     !defined(__HIPCC__) && !defined(__SYCL_DEVICE_ONLY__) && !defined(__INTEL_COMPILER)
 #define LIFTOFF_VECTOR_PAIR 1
