@@ -927,6 +927,26 @@ struct KrylovMatVec {
   }
 };
 
+/// BiCGStab (re)start from the residual f: r = rhat = f and p = f (what KrylovDirection gives
+/// from p = v = 0 with beta = 0: f + 0, so a -0 in f becomes +0 in p as it does there);
+/// prr(i) = sum_j rhat r. One pass instead of two copies, two fills and two kernels.
+struct KrylovRestart {
+  View2D f, r, rhat, p;
+  View1D prr;
+  int ny = 0;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    double d = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      const double v = f(i, j);
+      r(i, j) = v;
+      rhat(i, j) = v;
+      p(i, j) = v + 0.0;
+      d += v * v;
+    }
+    prr(i) = d;
+  }
+};
+
 /// p = r + beta (p - omega v).
 struct KrylovDirection {
   View2D p, r, v;
@@ -961,18 +981,6 @@ struct KrylovHalfUpdate {
   int ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
     for (int j = 0; j < ny; ++j) x(i, j) += alpha * ph(i, j);
-  }
-};
-
-/// pts(i) = sum_j t s.
-struct KrylovDot {
-  View2D a, b;
-  View1D partial;
-  int ny = 0;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
-    double d = 0.0;
-    for (int j = 0; j < ny; ++j) d += a(i, j) * b(i, j);
-    partial(i) = d;
   }
 };
 

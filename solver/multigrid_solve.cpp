@@ -245,21 +245,15 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
   double rho = 1.0, alpha = 1.0, omega = 1.0;
   int iteration = 0;
   while (norm > target && res.cycles + 2 <= options_.max_cycles) {
-    if (restart) {  // r = rhat = b - A x, p = v = 0
+    if (restart) {  // r = rhat = b - A x, p = r (the direction from p = v = 0)
       if (!r_fresh) residual(0, false);
       r_fresh = false;
-      Kokkos::deep_copy(kr_, f.r);
-      Kokkos::deep_copy(krhat_, f.r);
-      Kokkos::deep_copy(kp_, 0.0);
-      Kokkos::deep_copy(kv_, 0.0);
-      Kokkos::parallel_for("liftoff::Multigrid::krylov_dot", rows,
-                           KrylovDot{krhat_, kr_, f.partial, ny});
+      Kokkos::parallel_for("liftoff::Multigrid::krylov_restart", rows,
+                           KrylovRestart{f.r, kr_, krhat_, kp_, f.partial, ny});
       rho = sum_partial(f.partial);
       alpha = omega = 1.0;
       restart = false;
       if (rho == 0.0) break;
-      Kokkos::parallel_for("liftoff::Multigrid::krylov_direction", rows,
-                           KrylovDirection{kp_, kr_, kv_, 0.0, 0.0, ny});
     }
     cycle_index_ = ++iteration;
     precondition(kp_, kph_);
