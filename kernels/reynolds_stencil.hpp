@@ -399,16 +399,6 @@ struct ReynoldsSqueezeHistory {
   }
 };
 
-/// Max-norm reducer over interior nodes of |R|.
-struct ReynoldsResidualMax {
-  ConstView2D R;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, double& m) const {
-    double v = kmath::fabs(R(i, j));
-    if (!(v == v)) v = 1e308;  // NaN: make it win (use with Kokkos::Max)
-    if (v > m) m = v;
-  }
-};
-
 /// rows(j) = sum_i R(i, j)^2, summed in i order (one row per work item: a deterministic
 /// 2-norm whatever the number of threads; the host adds the rows in order).
 struct ReynoldsResidualRows {
@@ -422,40 +412,118 @@ struct ReynoldsResidualRows {
   }
 };
 
-/// Step length limit for positivity: largest alpha <= 1 with P + alpha dP >= keep * P.
-struct ReynoldsPositivityStep {
+/// What a Newton step needs before it moves, in one pass (use with Kokkos::MinMax<double>):
+/// min_val = the largest alpha <= 1 with P + alpha dP >= keep * P (-1 for a NaN in dP),
+/// max_val = max |P| (a NaN counts as 1e308, so that it wins).
+struct ReynoldsStepLimits {
   ConstView2D P, dP;
   double keep = 0.5;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, double& amin) const {
-    const double d = dP(i, j);
-    if (d < 0.0) {
-      const double a = (1.0 - keep) * P(i, j) / (-d);
-      if (a < amin) amin = a;
+  /// One entry (T = double) or two neighbours (T = DoublePair) into the running min / max.
+  /// Where d >= 0 the quotient is not used (the largest double leaves the min as it is: the
+  /// min starts there); a NaN in d makes the min -1 (the quotients are >= 0 for P > 0).
+  template <class T>
+  KOKKOS_FORCEINLINE_FUNCTION void limits(const T p, const T d, T& mn, T& mx) const {
+    const T a = select_greater(lanes_of<T>(0.0), d, lanes_of<T>(1.0 - keep) * p / (-d),
+                               lanes_of<T>(kmath::kFiniteMax));
+    mn = select_greater(mn, a, a, mn);
+    mn = select_greater(lane_fabs(d), lanes_of<T>(-1.0), mn, lanes_of<T>(-1.0));  // NaN in dP
+    const T v = lane_fabs(p);
+    mx = lane_fmax(select_greater(v, lanes_of<T>(-1.0), v, lanes_of<T>(1e308)), mx);  // NaN wins
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j,
+                                         Kokkos::MinMaxScalar<double>& m) const {
+    limits(P(i, j), dP(i, j), m.min_val, m.max_val);
+  }
+  /// Row i (host backends): two entries per pair where the rows are contiguous.
+  KOKKOS_INLINE_FUNCTION void row(const int i, const int ny, Kokkos::MinMaxScalar<double>& m) const {
+    int j = 0;
+    if constexpr (std::is_same<View2D::array_layout, Kokkos::LayoutRight>::value) {
+      DoublePair mn = splat(m.min_val), mx = splat(m.max_val);
+      for (; j + 1 < ny; j += 2) limits(load_pair(&P(i, j)), load_pair(&dP(i, j)), mn, mx);
+      m.min_val = kmath::fmin(mn.first(), mn.second());
+      m.max_val = kmath::fmax(mx.first(), mx.second());
     }
-    if (!(d == d)) amin = -1.0;  // NaN in the update
+    for (; j < ny; ++j) (*this)(i, j, m);
   }
 };
 
-/// Pt = P + alpha dP; reduces max |alpha dP| (use with Kokkos::Max).
+/// Pt = P + alpha dP (use with Kokkos::MinMax<double>): max_val = max |alpha dP| (NaN counts as
+/// 1e308), min_val = min Pt with each entry that is not positive and finite (NaN, +inf) taken
+/// as -1: min_val <= 0 exactly when some entry is bad.
 struct ReynoldsUpdate {
   ConstView2D P, dP;
   View2D Pt;
   double alpha = 1.0;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, double& dmax) const {
-    const double d = alpha * dP(i, j);
-    Pt(i, j) = P(i, j) + d;
-    double v = kmath::fabs(d);
-    if (!(v == v)) v = 1e308;
-    if (v > dmax) dmax = v;
+  /// One entry (T = double) or two neighbours (T = DoublePair): the trial t and the running
+  /// max / min (the order of a max or min does not change it).
+  template <class T>
+  KOKKOS_FORCEINLINE_FUNCTION void trial(const T p, const T dp, T& t, T& mx, T& mn) const {
+    const T d = lanes_of<T>(alpha) * dp;
+    t = p + d;
+    const T v = lane_fabs(d);
+    mx = lane_fmax(select_greater(v, lanes_of<T>(-1.0), v, lanes_of<T>(1e308)), mx);  // NaN wins
+    const T ok = select_greater(t, lanes_of<T>(kmath::kFiniteMax), lanes_of<T>(-1.0), t);
+    const T q = select_greater(t, lanes_of<T>(0.0), ok, lanes_of<T>(-1.0));
+    mn = select_greater(mn, q, q, mn);
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j,
+                                         Kokkos::MinMaxScalar<double>& m) const {
+    double t;
+    trial(P(i, j), dP(i, j), t, m.max_val, m.min_val);
+    Pt(i, j) = t;
+  }
+  /// Row i (host backends): two entries per pair where the rows are contiguous.
+  KOKKOS_INLINE_FUNCTION void row(const int i, const int ny, Kokkos::MinMaxScalar<double>& m) const {
+    int j = 0;
+    if constexpr (std::is_same<View2D::array_layout, Kokkos::LayoutRight>::value) {
+      DoublePair mx = splat(m.max_val), mn = splat(m.min_val);
+      for (; j + 1 < ny; j += 2) {
+        DoublePair t;
+        trial(load_pair(&P(i, j)), load_pair(&dP(i, j)), t, mx, mn);
+        store_pair(&Pt(i, j), t);
+      }
+      m.max_val = kmath::fmax(mx.first(), mx.second());
+      m.min_val = kmath::fmin(mn.first(), mn.second());
+    }
+    for (; j < ny; ++j) (*this)(i, j, m);
   }
 };
 
-/// Counts entries that are not finite and positive (pressures, spacings).
-struct ReynoldsBadCount {
-  ConstView2D P;
+/// The solve's inputs in one pass over the (nx + 1) x (ny + 1) range: entries of the three
+/// spacing fields and, with_pressure, of the pressure that are not positive and finite (zero,
+/// negative, NaN or +-inf).
+struct ReynoldsInputBadCount {
+  ConstView2D h_cv, h_xface, h_yface, P;
+  int nx = 0, ny = 0;
+  bool with_pressure = false;
+  KOKKOS_INLINE_FUNCTION static int bad(const double v) {
+    return !(v > 0.0 && v <= kmath::kFiniteMax);
+  }
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {
-    const double p = P(i, j);
-    if (!(p > 0.0 && p <= kmath::kFiniteMax)) ++n;  // not positive, NaN or +inf
+    if (j < ny) n += bad(h_xface(i, j));
+    if (i < nx) {
+      n += bad(h_yface(i, j));
+      if (j < ny) {
+        n += bad(h_cv(i, j));
+        if (with_pressure) n += bad(P(i, j));
+      }
+    }
+  }
+  /// Row i of the (nx + 1) x (ny + 1) range (host backends), field by field. The count runs in
+  /// a double (exact: whole numbers far below 2^53), for which GCC vectorises the loops.
+  KOKKOS_INLINE_FUNCTION static double bad_as_double(const double v) {
+    return (v > 0.0 && v <= kmath::kFiniteMax) ? 0.0 : 1.0;
+  }
+  KOKKOS_INLINE_FUNCTION void row(const int i, int, int& n) const {
+    double c = 0.0;
+    for (int j = 0; j < ny; ++j) c += bad_as_double(h_xface(i, j));
+    if (i < nx) {
+      for (int j = 0; j <= ny; ++j) c += bad_as_double(h_yface(i, j));
+      for (int j = 0; j < ny; ++j) c += bad_as_double(h_cv(i, j));
+      if (with_pressure)
+        for (int j = 0; j < ny; ++j) c += bad_as_double(P(i, j));
+    }
+    n += static_cast<int>(c);
   }
 };
 

@@ -51,6 +51,14 @@ template <class F>
 struct HasRowMember<F, std::void_t<decltype(std::declval<const F&>().row(0, 0))>>
     : std::true_type {};
 
+/// Whether F has a member row(i, ny, v) folding f(i, j, v) for the whole row into v.
+template <class F, class T, class = void>
+struct HasReduceRowMember : std::false_type {};
+template <class F, class T>
+struct HasReduceRowMember<
+    F, T, std::void_t<decltype(std::declval<const F&>().row(0, 0, std::declval<T&>()))>>
+    : std::true_type {};
+
 /// One work item per i running f(i, j) for j = 0 .. ny - 1 (see for_nodes), or f.row(i, ny)
 /// where F has one.
 template <class F>
@@ -82,7 +90,8 @@ void for_nodes(const std::string& label, int nx, int ny, const F& f) {
     Kokkos::parallel_for(label, MDPolicy2D({0, 0}, {nx, ny}), f);
 }
 
-/// One work item per i folding f(i, j, v) for j = 0 .. ny - 1 into v (see reduce_nodes).
+/// One work item per i folding f(i, j, v) for j = 0 .. ny - 1 into v (see reduce_nodes), or
+/// f.row(i, ny, v) where F has one.
 template <class F, class T>
 struct NodeRowsReduce {
   F f;
@@ -91,7 +100,10 @@ struct NodeRowsReduce {
     // local copies of the functor and the value, as in NodeRows (same operations in order)
     const F g = f;
     T w = v;
-    for (int j = 0; j < ny; ++j) g(i, j, w);
+    if constexpr (HasReduceRowMember<F, T>::value)
+      g.row(i, ny, w);
+    else
+      for (int j = 0; j < ny; ++j) g(i, j, w);
     v = w;
   }
 };

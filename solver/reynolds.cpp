@@ -232,32 +232,38 @@ LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {
   return direct_.solve(A_, dP_);
 }
 
-void ReynoldsSolver::check_spacing(ConstView2D h_cv, ConstView2D h_xface,
-                                   ConstView2D h_yface) const {
+void ReynoldsSolver::check_inputs(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
+                                  ConstView2D P) const {
   LIFTOFF_REQUIRE(static_cast<int>(h_cv.extent(0)) == nx_ && static_cast<int>(h_cv.extent(1)) == ny_ &&
                       static_cast<int>(h_xface.extent(0)) == nx_ + 1 &&
                       static_cast<int>(h_xface.extent(1)) == ny_ &&
                       static_cast<int>(h_yface.extent(0)) == nx_ &&
                       static_cast<int>(h_yface.extent(1)) == ny_ + 1,
                   "ReynoldsSolver: spacing fields have the wrong shape");
+  const bool with_pressure = P.data() != nullptr;
+  int bad = 0;
+  reduce_nodes<int>("liftoff::Reynolds::check_inputs", nx_ + 1, ny_ + 1,
+                    ReynoldsInputBadCount{h_cv, h_xface, h_yface, P, nx_, ny_, with_pressure}, bad);
+  if (bad == 0) return;
+  // the diagnosis on the host: the first bad spacing entry (field by field), else the pressure
   const ConstView2D fields[3] = {h_cv, h_xface, h_yface};
   const char* names[3] = {"h_cv", "h_xface", "h_yface"};
   for (int f = 0; f < 3; ++f) {
     const int ex = static_cast<int>(fields[f].extent(0)), ey = static_cast<int>(fields[f].extent(1));
-    int bad = 0;
-    reduce_nodes<int>("liftoff::Reynolds::check_spacing", ex, ey, ReynoldsBadCount{fields[f]}, bad);
-    if (bad == 0) continue;
     auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), fields[f]);
+    auto is_bad = [&](int i, int j) { return !(h(i, j) > 0.0) || !std::isfinite(h(i, j)); };
+    int count = 0, bi = -1, bj = -1;
     for (int j = 0; j < ey; ++j)
       for (int i = 0; i < ex; ++i)
-        if (!(h(i, j) > 0.0) || !std::isfinite(h(i, j))) {
-          std::ostringstream os;
-          os << "Reynolds solve: spacing " << names[f] << "(" << i << ", " << j << ") = " << h(i, j)
-             << " m is not positive (" << bad << " such entries): the slider touches or "
-             << "penetrates the disk there; the air-bearing solve needs h > 0";
-          throw Error(os.str());
-        }
+        if (is_bad(i, j) && count++ == 0) bi = i, bj = j;
+    if (count == 0) continue;
+    std::ostringstream os;
+    os << "Reynolds solve: spacing " << names[f] << "(" << bi << ", " << bj << ") = " << h(bi, bj)
+       << " m is not positive (" << count << " such entries): the slider touches or "
+       << "penetrates the disk there; the air-bearing solve needs h > 0";
+    throw Error(os.str());
   }
+  if (with_pressure) fail_at_bad_node(P, 0, "non-positive or non-finite initial pressure");
 }
 
 void ReynoldsSolver::fail_at_bad_node(ConstView2D P, int iteration, const std::string& what) const {
@@ -348,7 +354,7 @@ void ReynoldsSolver::run_assembly(Assembly a, ConstView2D P, bool assemble) cons
 
 double ReynoldsSolver::residual_norm(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
                                      ConstView2D P) {
-  check_spacing(h_cv, h_xface, h_yface);
+  check_inputs(h_cv, h_xface, h_yface, ConstView2D());
   run_assembly(make_assembly(h_cv, h_xface, h_yface, 0.0), P, false);
   return residual_l2();
 }
@@ -409,12 +415,7 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
   SolveStats st;
   LIFTOFF_REQUIRE(static_cast<int>(P.extent(0)) == nx_ && static_cast<int>(P.extent(1)) == ny_,
                   "ReynoldsSolver: P has the wrong shape");
-  check_spacing(h_cv, h_xface, h_yface);
-  {
-    int bad = 0;
-    reduce_nodes<int>("liftoff::Reynolds::check_pressure", nx_, ny_, ReynoldsBadCount{P}, bad);
-    if (bad > 0) fail_at_bad_node(P, 0, "non-positive or non-finite initial pressure");
-  }
+  check_inputs(h_cv, h_xface, h_yface, P);
   const Assembly asm_kernels = make_assembly(h_cv, h_xface, h_yface, sq0);
   const View2D dP = dP_, Pt = Ptrial_;
 
@@ -445,23 +446,26 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     st.linear_cycles += lr.cycles;
     st.linear_seconds += lr.seconds;
     st.iterations = it;
-    double alpha = 1.0;
-    reduce_nodes<double>("liftoff::Reynolds::positivity_step", nx_, ny_,
-                         ReynoldsPositivityStep{P, dP, 1.0 - opt_.max_pressure_drop},
-                         Kokkos::Min<double>(alpha));
-    if (alpha < 0.0) fail_at_bad_node(dP, it, "linear solve returned a non-finite update");
-    alpha = std::fmin(alpha, 1.0);
-    double pmax = 0.0;
-    reduce_nodes<double>("liftoff::Reynolds::pmax", nx_, ny_, ReynoldsResidualMax{P},
-                         Kokkos::Max<double>(pmax));
+    Kokkos::MinMaxScalar<double> limits{};
+    reduce_nodes<Kokkos::MinMaxScalar<double>>(
+        "liftoff::Reynolds::step_limits", nx_, ny_,
+        ReynoldsStepLimits{P, dP, 1.0 - opt_.max_pressure_drop},
+        Kokkos::MinMax<double>(limits));
+    if (limits.min_val < 0.0) fail_at_bad_node(dP, it, "linear solve returned a non-finite update");
+    double alpha = std::fmin(limits.min_val, 1.0);
+    const double pmax = limits.max_val;
     // backtracking line search on the residual 2-norm (Armijo on 1/2 |R|^2, for which the
     // Newton step is a descent direction; the norm is summed deterministically)
     double rt = 0.0, dmax = 0.0;
+    double trial_min = -1.0;  // min_val of the last trial (ReynoldsUpdate): <= 0 if Pt is bad
     bool accepted = false, small = false;
     for (int k = 0; k <= opt_.max_backtracks; ++k) {
-      dmax = 0.0;
-      reduce_nodes<double>("liftoff::Reynolds::update", nx_, ny_, ReynoldsUpdate{P, dP, Pt, alpha},
-                           Kokkos::Max<double>(dmax));
+      Kokkos::MinMaxScalar<double> trial{};
+      reduce_nodes<Kokkos::MinMaxScalar<double>>("liftoff::Reynolds::update", nx_, ny_,
+                                                 ReynoldsUpdate{P, dP, Pt, alpha},
+                                                 Kokkos::MinMax<double>(trial));
+      dmax = trial.max_val;
+      trial_min = trial.min_val;
       if (single_step) {  // the linearised response: the (positivity-limited) step as it is,
         small = accepted = true;  // taken as converged like a quadratic stop (rt: the residual
         rt = r;                   // before the step)
@@ -495,11 +499,7 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     }
     Kokkos::deep_copy(P, Pt);
     st.update_history.push_back(dmax / pmax);
-    {
-      int bad = 0;
-      reduce_nodes<int>("liftoff::Reynolds::check_pressure", nx_, ny_, ReynoldsBadCount{P}, bad);
-      if (bad > 0) fail_at_bad_node(P, it, "non-positive or non-finite pressure");
-    }
+    if (!(trial_min > 0.0)) fail_at_bad_node(P, it, "non-positive or non-finite pressure");
     if (small) {
       st.converged = true;
       r = rt;

@@ -194,7 +194,8 @@ class ReynoldsSolver {
   SolveStats solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, double sq0,
                         bool single_step,
                         View2D P);
-  void check_spacing(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface) const;
+  /// Throws with the first bad entry when a spacing (or P, unless empty) is not positive and finite.
+  void check_inputs(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, ConstView2D P) const;
   [[noreturn]] void fail_at_bad_node(ConstView2D P, int iteration, const std::string& what) const;
 
   Grid grid_;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -705,6 +706,99 @@ void cml_face_rule_solver() {
   EXPECT_GT(ds, 1e-3 * (pmax - 1.0));
 }
 
+// The Newton step's reductions (kernels/reynolds_stencil.hpp) against the per-entry rules they
+// replaced, written out here: ReynoldsStepLimits (positivity limit, max |P|), ReynoldsUpdate (trial,
+// max |alpha dP|, bad trial entries) and ReynoldsInputBadCount (the solve's input check), on
+// rows of odd and even length (the host rows go two entries at a time) with zero, negative,
+// NaN and infinite entries in either lane of a pair and in the last column.
+void step_reductions_match_per_entry_rules() {
+  const double nan = std::nan(""), inf = HUGE_VAL;
+  for (const int ny : {12, 13}) {
+    const int nx = 7;
+    View2D P("P", nx, ny), dP("dP", nx, ny), Pt("Pt", nx, ny);
+    auto hP = Kokkos::create_mirror_view(P), hdP = Kokkos::create_mirror_view(dP);
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < ny; ++j) {
+        hP(i, j) = 1.5 + std::sin(1.3 * i + 0.7 * j);
+        hdP(i, j) = 0.8 * std::sin(2.1 * i - 1.1 * j + 0.3 * i * j);
+      }
+    hdP(2, 3) = 0.0;
+    hdP(3, 4) = -0.0;
+    hdP(4, ny - 1) = -3.0 * hP(4, ny - 1);  // the limiting entry, in the last column
+    // the reference rules: the largest alpha with P + alpha dP >= keep P (-1 for a NaN in dP),
+    // max |P|, max |alpha dP| (NaN as 1e308) and whether a trial entry is not positive and finite
+    auto reference = [&](double keep, double alpha, double& amin, double& pmax, double& dmax,
+                         bool& bad_trial) {
+      amin = 1.7976931348623157e308, pmax = -amin, dmax = -amin, bad_trial = false;
+      for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) {
+          const double d = hdP(i, j), p = hP(i, j);
+          if (d < 0.0) amin = std::fmin(amin, (1.0 - keep) * p / (-d));
+          if (std::isnan(d)) amin = -1.0;
+          pmax = std::fmax(pmax, std::isnan(p) ? 1e308 : std::fabs(p));
+          const double step = alpha * d, t = p + step;
+          dmax = std::fmax(dmax, std::isnan(step) ? 1e308 : std::fabs(step));
+          if (!(t > 0.0) || !std::isfinite(t)) bad_trial = true;
+        }
+    };
+    for (int variant = 0; variant < 4; ++variant) {
+      if (variant == 1) hdP(5, 6) = -1e300;           // a negative trial, and the smallest limit
+      if (variant == 2) hdP(1, ny - 1) = nan;         // NaN in the last column
+      if (variant == 3) hdP(6, 0) = nan, hP(0, 1) = inf;  // NaN in a pair's first lane, +inf P
+      Kokkos::deep_copy(P, hP);
+      Kokkos::deep_copy(dP, hdP);
+      const double keep = 0.2, alpha = 0.75;
+      double amin, pmax, dmax;
+      bool bad_trial;
+      reference(keep, alpha, amin, pmax, dmax, bad_trial);
+      Kokkos::MinMaxScalar<double> lim{}, tr{};
+      reduce_nodes<Kokkos::MinMaxScalar<double>>("test::step_limits", nx, ny,
+                                                 ReynoldsStepLimits{P, dP, keep},
+                                                 Kokkos::MinMax<double>(lim));
+      reduce_nodes<Kokkos::MinMaxScalar<double>>("test::update", nx, ny,
+                                                 ReynoldsUpdate{P, dP, Pt, alpha},
+                                                 Kokkos::MinMax<double>(tr));
+      SCOPED_TRACE("ny " + std::to_string(ny) + ", variant " + std::to_string(variant));
+      if (amin < 0.0)
+        EXPECT_EQ(lim.min_val, -1.0);
+      else
+        EXPECT_EQ(lim.min_val, amin);  // bit for bit: the same quotient is the min
+      EXPECT_EQ(lim.max_val, pmax);
+      EXPECT_EQ(tr.max_val, dmax);
+      EXPECT_EQ(!(tr.min_val > 0.0), bad_trial);
+      auto hPt = Kokkos::create_mirror_view_and_copy(HostSpace(), Pt);
+      int differ = 0;
+      for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) {
+          const double t = hP(i, j) + alpha * hdP(i, j);
+          if (!(std::memcmp(&t, &hPt(i, j), sizeof t) == 0 || (std::isnan(t) && std::isnan(hPt(i, j)))))
+            ++differ;
+        }
+      EXPECT_EQ(differ, 0);
+    }
+
+    // the input check: one bad entry per field, at places the host rows treat differently
+    View2D hc("hc", nx, ny), hx("hx", nx + 1, ny), hy("hy", nx, ny + 1);
+    Kokkos::deep_copy(hc, 1e-8);
+    Kokkos::deep_copy(hx, 1e-8);
+    Kokkos::deep_copy(hy, 1e-8);
+    auto count = [&](ConstView2D Pin, bool with_p) {
+      int n = 0;
+      reduce_nodes<int>("test::check_inputs", nx + 1, ny + 1,
+                        ReynoldsInputBadCount{hc, hx, hy, Pin, nx, ny, with_p}, n);
+      return n;
+    };
+    EXPECT_EQ(count(P, true), 1);  // the +inf in P of variant 3
+    EXPECT_EQ(count(ConstView2D(), false), 0);
+    Kokkos::deep_copy(Kokkos::subview(hx, nx, ny - 1), -0.0);  // last x-face row, last column
+    Kokkos::deep_copy(Kokkos::subview(hy, 0, ny), nan);        // the y-face column j = ny
+    Kokkos::deep_copy(Kokkos::subview(hc, nx - 1, 0), -inf);
+    Kokkos::deep_copy(Kokkos::subview(hy, 3, 5), inf);
+    EXPECT_EQ(count(ConstView2D(), false), 4);
+    EXPECT_EQ(count(P, true), 5);
+  }
+}
+
 // ------------------------------------------------------------ errors
 void errors_name_where_and_when() {
   const Grid g = make_grid2(17, 13);
@@ -809,6 +903,7 @@ TEST(Reynolds2D, PicoForcesMatchCmlAir) {
   pico_forces_match_cml_air(run, rail);
 }
 TEST(Reynolds2D, FaceFluxKernelMatchesPerFaceFunction) { face_flux_kernel_matches_per_face_function(); }
+TEST(Reynolds2D, StepReductionsMatchPerEntryRules) { step_reductions_match_per_entry_rules(); }
 TEST(Reynolds2D, CmlFaceRuleFlux) { cml_face_rule_flux(); }
 TEST(Reynolds2D, CmlFaceRuleSolver) { cml_face_rule_solver(); }
 TEST(Reynolds2D, ErrorsNameWhereAndWhen) { errors_name_where_and_when(); }
