@@ -20,15 +20,21 @@ struct ReferencePlane {
 };
 
 /// Spacing at CV centres (nx, ny), x-face centres (nx+1, ny) and y-face centres (nx, ny+1),
-/// launched over (nx+1) x (ny+1).
+/// launched over (nx+1) x (ny+1); with cv_only, h_cv alone (the faces' Views are not touched),
+/// launched over nx x ny.
 struct SpacingFunctor {
   ConstView2D recess_cv, recess_xface, recess_yface;
   ConstView1D centre_x, centre_y, face_x, face_y;
   View2D h_cv, h_xface, h_yface;
   ReferencePlane plane;
   int nx = 0, ny = 0;
+  bool cv_only = false;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    if (cv_only) {
+      h_cv(i, j) = plane(centre_x(i), centre_y(j)) + recess_cv(i, j);
+      return;
+    }
     if (j < ny) {
       const double yc = centre_y(j);
       h_xface(i, j) = plane(face_x(i), yc) + recess_xface(i, j);
@@ -40,6 +46,12 @@ struct SpacingFunctor {
   /// once per row; plane() adds the same two terms in the same order, so the bits agree.
   KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const {
     const ReferencePlane& q = plane;
+    if (cv_only) {
+      const double ac = q.fly_height_m + q.pitch_rad * (q.length_m - centre_x(i));
+      for (int j = 0; j < ny; ++j)
+        h_cv(i, j) = (ac - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_cv(i, j);
+      return;
+    }
     const double ax = q.fly_height_m + q.pitch_rad * (q.length_m - face_x(i));
     if (i < nx) {
       const double ac = q.fly_height_m + q.pitch_rad * (q.length_m - centre_x(i));

@@ -627,6 +627,24 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
   return c;
 }
 
+namespace {
+SpacingFunctor spacing_functor(const Clearance& c, const Attitude& a) {
+  SpacingFunctor f;
+  f.recess_cv = c.recess_cv;
+  f.recess_xface = c.recess_xface;
+  f.recess_yface = c.recess_yface;
+  f.centre_x = c.cv_centre_x_m;
+  f.centre_y = c.cv_centre_y_m;
+  f.face_x = c.face_x_m;
+  f.face_y = c.face_y_m;
+  f.plane = ReferencePlane{a.fly_height_m, a.pitch_rad, a.roll_rad, c.grid.length_m,
+                           0.5 * c.grid.width_m};
+  f.nx = c.grid.nx();
+  f.ny = c.grid.ny();
+  return f;
+}
+}  // namespace
+
 void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D h_xface,
                      View2D h_yface) {
   const int nx = c.grid.nx(), ny = c.grid.ny();
@@ -638,22 +656,21 @@ void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D 
   LIFTOFF_REQUIRE(
       static_cast<int>(h_yface.extent(0)) == nx && static_cast<int>(h_yface.extent(1)) == ny + 1,
       "h_yface must be (nx, ny+1)");
-  SpacingFunctor f;
-  f.recess_cv = c.recess_cv;
-  f.recess_xface = c.recess_xface;
-  f.recess_yface = c.recess_yface;
-  f.centre_x = c.cv_centre_x_m;
-  f.centre_y = c.cv_centre_y_m;
-  f.face_x = c.face_x_m;
-  f.face_y = c.face_y_m;
+  SpacingFunctor f = spacing_functor(c, a);
   f.h_cv = h_cv;
   f.h_xface = h_xface;
   f.h_yface = h_yface;
-  f.plane = ReferencePlane{a.fly_height_m, a.pitch_rad, a.roll_rad, c.grid.length_m,
-                           0.5 * c.grid.width_m};
-  f.nx = nx;
-  f.ny = ny;
   for_nodes("liftoff::Spacing::compute", nx + 1, ny + 1, f);
+}
+
+void compute_spacing_cv(const Clearance& c, const Attitude& a, View2D h_cv) {
+  const int nx = c.grid.nx(), ny = c.grid.ny();
+  LIFTOFF_REQUIRE(static_cast<int>(h_cv.extent(0)) == nx && static_cast<int>(h_cv.extent(1)) == ny,
+                  "h_cv must be (nx, ny)");
+  SpacingFunctor f = spacing_functor(c, a);
+  f.h_cv = h_cv;
+  f.cv_only = true;
+  for_nodes("liftoff::Spacing::compute_cv", nx, ny, f);
 }
 
 std::vector<RecessLevel> recess_levels(const Clearance& c) { return c.levels; }

@@ -140,6 +140,9 @@ Clearance build_clearance(const Slider& slider, const Grid& grid, int subsamples
 void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D h_xface,
                      View2D h_yface);
 
+/// h_cv alone (nx, ny), the same values as compute_spacing's (the squeeze term's history level).
+void compute_spacing_cv(const Clearance& c, const Attitude& a, View2D h_cv);
+
 /// Area of each distinct recess level (m^2) for the summary (exact polygon areas minus overlaps,
 /// estimated from the rasterisation).
 std::vector<RecessLevel> recess_levels(const Clearance& c);

@@ -222,7 +222,6 @@ class TakeoffRun {
   double t_ = 0.0, dt_ = 0.0, dt_prev_ = 0.0;
   bool have_prev_level_ = false;  // P_nm1_ / h_nm1_ valid (BDF2)
   View2D P_n_, P_nm1_, h_n_, h_nm1_;
-  View2D h_xf_, h_yf_;  // work: face spacings
   Eigen::Matrix3d Kb_ = Eigen::Matrix3d::Zero();  // bearing step stiffness -dQ/dq
   double kb_dt_ = 0.0;
   bool have_kb_ = false;
@@ -281,8 +280,6 @@ void TakeoffRun::setup() {
   P_nm1_ = View2D("liftoff::takeoff::P_nm1", nx_, ny_);
   h_n_ = View2D("liftoff::takeoff::h_n", nx_, ny_);
   h_nm1_ = View2D("liftoff::takeoff::h_nm1", nx_, ny_);
-  h_xf_ = View2D("liftoff::takeoff::h_xface", nx_ + 1, ny_);
-  h_yf_ = View2D("liftoff::takeoff::h_yface", nx_, ny_ + 1);
   const std::string text = write_case_toml(c_);
   case_hash_ = fnv1a(text.data(), text.size());
   if (!opt_.output_dir.empty()) dir_ = opt_.output_dir;
@@ -471,7 +468,7 @@ bool TakeoffRun::try_step(double dt, std::string& why) {
         std::swap(h_nm1_, h_n_);
         Kokkos::deep_copy(P_n_, solver_.pressure());
         last_att_ = attitude_of(eta1);
-        compute_spacing(solver_.clearance(), last_att_, h_n_, h_xf_, h_yf_);  // at eta1
+        compute_spacing_cv(solver_.clearance(), last_att_, h_n_);  // at eta1
         have_prev_level_ = true;
         dt_prev_ = dt;
         s_.x = eta1;

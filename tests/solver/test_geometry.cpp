@@ -518,6 +518,15 @@ void spacing_kernel_matches_host_formula() {
       EXPECT_NEAR(m_yf(i, j), plane(g.x.cv_centre(i), g.y.face_m[j]) + c.h_recess_yface(i, j), tol);
   // The nominal fly height is the plane at the trailing-edge centre: an x-face at x = L.
   EXPECT_NEAR(plane(L, W / 2), a.fly_height_m, 1e-24);
+  // compute_spacing_cv (the take-off's history level) gives compute_spacing's h_cv, bit for bit
+  View2D h_cv2("h_cv2", nx, ny);
+  Kokkos::deep_copy(h_cv2, -1.0);
+  compute_spacing_cv(c, a, h_cv2);
+  auto m_cv2 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h_cv2);
+  int differ = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) differ += m_cv2(i, j) != m_cv(i, j);
+  EXPECT_EQ(differ, 0);
 }
 
 void recess_levels_group_rails() {
