@@ -385,8 +385,11 @@ struct ZebraRelaxSerial {
   /// per direction and colour: LineFactor's reduction for the pack's lines (their pivots are
   /// not checked again here), <= 0 for none
   int pack_bad[2][2] = {{0, 0}, {0, 0}};
-  KOKKOS_INLINE_FUNCTION void operator()(const int, int& failure) const {
-    for (int sweep = 0; sweep < sweeps; ++sweep)
+  KOKKOS_INLINE_FUNCTION void operator()(const int, int& failure) const { relax(sweeps, failure); }
+  /// The work item's sweeps, `n` of them (SerialCycle runs one level's pre-, post- and coarsest
+  /// sweeps through this).
+  KOKKOS_INLINE_FUNCTION void relax(const int n, int& failure) const {
+    for (int sweep = 0; sweep < n; ++sweep)
       for (int direction = 0; direction < 2; ++direction)
         for (int colour = 0; colour < 2; ++colour) {
           const int count = ((direction == 0 ? ny : nx) - colour + 1) / 2;  // zebra_lines_of_colour
@@ -895,6 +898,58 @@ struct ProlongCorrection {
       ++j;
     }
     set(i, j, prolonged_from(P, xc, i, j, il, ih, ny / 2, ny / 2));  // j = ny - 1
+  }
+};
+
+/// Most levels SerialCycle takes (a hierarchy with more small levels runs them as separate
+/// launches).
+constexpr int kMaxSerialLevels = 12;
+
+/// The V-cycle below a level whose levels are all small, in one work item: on each level the
+/// pre-sweeps (ZebraRelaxSerial), the residual (ResidualRows) and its restriction
+/// (RestrictResidual) to the next, the coarsest level's sweeps, then back up the correction
+/// (ProlongCorrection) and the post-sweeps: the kernels of Multigrid::cycle in the same order,
+/// each node's arithmetic the same (the transfers through NodeRows, as for_nodes runs them on
+/// host backends), so the result is the
+/// same bits, in one launch instead of about five per level (each a fork and join of every
+/// thread). Levels first .. n - 1 of the arrays (level[k] is hierarchy level base + k).
+/// Reduces (max) 0 or, for the first zero pivot, ZebraRelaxSerial's code + k * 2^29 for the
+/// level k where it met it; the cycle then stops.
+struct SerialCycle {
+  static constexpr long kLevelCode = 2L * kSerialRelaxDirection;
+  ZebraRelaxSerial<true> relax[kMaxSerialLevels];
+  ResidualRows<true> residual[kMaxSerialLevels];             ///< one item per row i
+  NodeRows<RestrictResidual> restriction[kMaxSerialLevels];  ///< level k to k + 1
+  NodeRows<ProlongCorrection> prolong[kMaxSerialLevels];     ///< level k + 1 into k
+  int rows[kMaxSerialLevels] = {};         ///< per level: nx (residual and prolong rows)
+  int coarse_rows[kMaxSerialLevels] = {};  ///< per level: the next level's nx (restriction rows)
+  int first = 0, n = 0;
+  int pre = 1, post = 1, coarsest = 1;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int, long& failure) const {
+    int bad = 0;
+    for (int k = first; k + 1 < n; ++k) {
+      relax[k].relax(pre, bad);
+      if (bad > 0) {
+        failure = bad + k * kLevelCode;
+        return;
+      }
+      for (int i = 0; i < rows[k]; ++i) residual[k](i);
+      for (int i = 0; i < coarse_rows[k]; ++i) restriction[k](i);
+    }
+    relax[n - 1].relax(coarsest, bad);
+    if (bad > 0) {
+      failure = bad + (n - 1) * kLevelCode;
+      return;
+    }
+    for (int k = n - 2; k >= first; --k) {
+      for (int i = 0; i < rows[k]; ++i) prolong[k](i);
+      relax[k].relax(post, bad);
+      if (bad > 0) {
+        failure = bad + k * kLevelCode;
+        return;
+      }
+    }
   }
 };
 

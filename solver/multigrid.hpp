@@ -45,6 +45,11 @@ struct MultigridOptions {
   /// across or along the layout's contiguous index, fewer where a level has few lines. Any value
   /// gives bitwise the same result; it only changes the order of memory accesses.
   int line_block = 0;
+  /// true (default): in a V-cycle, the part below the first level from which every level has
+  /// at most 4096 nodes runs as one single-thread launch (SerialCycle, kernels/line_smoother.hpp)
+  /// instead of about five launches per level. Bitwise the same result; false keeps the
+  /// separate launches (for comparison).
+  bool serial_small_levels = true;
 };
 
 struct MultigridResult {
@@ -154,6 +159,18 @@ class Multigrid {
   void refresh_level(int l);
   /// After a cycle: switch to Galerkin and rebuild the coarse levels if the residual grew.
   void guard_restriction(const MultigridResult& res);
+
+  // The V-cycle below level serial_from_ in one launch (multigrid_relax.cpp, SerialCycle):
+  // every level from there down is small. Its functor is kept (its Views are the levels') and
+  // rebuilt after a level's lines are factored again or when the restriction changes.
+  /// Runs cycle(l, V) as SerialCycle if l >= serial_from_; false otherwise (nothing done).
+  bool serial_cycle(int l);
+  void plan_serial_cycle();  ///< serial_from_ for the levels of setup()
+  void build_serial_cycle();
+  int serial_from_ = -1;  ///< first level of SerialCycle (>= 1), -1: none
+  SerialCycle serial_;
+  bool serial_valid_ = false;
+  bool serial_transpose_ = false;  ///< the restriction serial_ was built with
 };
 
 }  // namespace liftoff

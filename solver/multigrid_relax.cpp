@@ -1,5 +1,6 @@
 // Multigrid relaxation: alternating-direction zebra line relaxation (x-lines even then odd,
 // then y-lines even then odd), one Thomas solve per line, and the single-grid baseline.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -55,6 +56,7 @@ int factor_colour(const StencilFields& A, const View2D& pack, int nx, int ny, in
 
 void Multigrid::pack_lines(int l) {
   Level& lev = levels_[l];
+  if (l >= 1) serial_valid_ = false;  // SerialCycle holds the coarse levels' pack_bad
   for (int d = 0; d < 2; ++d) {
     if (lev.pack[d].data() == nullptr) continue;
     for (int colour = 0; colour < 2; ++colour) {
@@ -67,6 +69,75 @@ void Multigrid::pack_lines(int l) {
       lev.pack_bad[d][colour] = bad_line > 0 ? bad_line : 0;
     }
   }
+}
+
+void Multigrid::plan_serial_cycle() {
+  serial_valid_ = false;
+  serial_from_ = -1;
+  if (!options_.serial_small_levels) return;
+  // the lowest level >= 1 from which every level relaxes in one launch (as relax() decides)
+  int from = levels();
+  while (from - 1 >= 1 &&
+         static_cast<long>(levels_[from - 1].nx) * levels_[from - 1].ny <= kSerialRelaxCells)
+    --from;
+  from = std::max(from, levels() - kMaxSerialLevels);
+  if (levels() - from >= 2) serial_from_ = from;  // one level alone gains nothing
+}
+
+void Multigrid::build_serial_cycle() {
+  const int first = serial_from_;
+  SerialCycle& sc = serial_;
+  sc = SerialCycle();
+  sc.n = levels() - first;
+  for (int k = 0; k < sc.n; ++k) {
+    const Level& lev = levels_[first + k];
+    ZebraRelaxSerial<true>& r = sc.relax[k];
+    r.A = lev.A;
+    r.x = lev.x;
+    r.work = lev.work;
+    r.nx = lev.nx;
+    r.ny = lev.ny;
+    for (int d = 0; d < 2; ++d) {
+      r.pack[d] = lev.pack[d];
+      r.block[d] = lev.line_block[d];
+      r.pack_colour1[d] = lev.pack_colour1[d];
+      for (int c = 0; c < 2; ++c) r.pack_bad[d][c] = lev.pack_bad[d][c];
+    }
+    sc.rows[k] = lev.nx;
+    if (k + 1 == sc.n) break;  // the coarsest level: relaxation only
+    const Level& c = levels_[first + k + 1];
+    sc.residual[k] = ResidualRows<true>{lev.A, lev.x, lev.r, lev.partial, lev.nx, lev.ny};
+    sc.restriction[k] = NodeRows<RestrictResidual>{
+        RestrictResidual{lev.r, transpose_restriction_ ? lev.Q : lev.P, c.A.b, c.x, lev.nx,
+                         lev.ny, lev.cx, lev.cy},
+        c.ny};
+    sc.coarse_rows[k] = c.nx;
+    sc.prolong[k] = NodeRows<ProlongCorrection>{
+        ProlongCorrection{lev.x, c.x, lev.P, options_.correction_scale, lev.nx, lev.ny, lev.cx,
+                          lev.cy, false},
+        lev.ny};
+  }
+  serial_transpose_ = transpose_restriction_;
+  serial_valid_ = true;
+}
+
+bool Multigrid::serial_cycle(int l) {
+  if (serial_from_ < 0 || l < serial_from_) return false;
+  if (!serial_valid_ || serial_transpose_ != transpose_restriction_) build_serial_cycle();
+  serial_.first = l - serial_from_;
+  serial_.pre = options_.pre_sweeps;
+  serial_.post = options_.post_sweeps;
+  serial_.coarsest = options_.coarse_sweeps;
+  long failure = 0;
+  Kokkos::parallel_reduce("liftoff::Multigrid::serial_cycle", RangePolicy(0, 1), serial_,
+                          Kokkos::Max<long>(failure));
+  if (failure > 0) {
+    const int k = static_cast<int>(failure / SerialCycle::kLevelCode);
+    const int code = static_cast<int>(failure % SerialCycle::kLevelCode);
+    const int direction = code >= kSerialRelaxDirection ? 1 : 0;
+    throw_zero_pivot(serial_from_ + k, direction, code - direction * kSerialRelaxDirection - 1);
+  }
+  return true;
 }
 
 void Multigrid::sweep_direction(int l, int direction) {

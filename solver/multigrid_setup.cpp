@@ -122,6 +122,7 @@ void Multigrid::setup(int nx, int ny, const MultigridOptions& options) {
     lx = lev.cx == 2 ? lx / 2 + 1 : lx;
     ly = lev.cy == 2 ? ly / 2 + 1 : ly;
   }
+  plan_serial_cycle();
 }
 
 void Multigrid::bind_fine(const Stencil5& A, View2D x) {

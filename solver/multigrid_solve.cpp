@@ -83,6 +83,7 @@ void Multigrid::check_residual(double norm, double initial, int cycle_index, con
 }
 
 void Multigrid::cycle(int l, MultigridOptions::Cycle type) {
+  if (type == MultigridOptions::Cycle::V && serial_cycle(l)) return;  // small levels: one launch
   if (l + 1 == levels()) {
     relax(l, options_.coarse_sweeps);
     return;

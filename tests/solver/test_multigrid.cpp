@@ -359,9 +359,11 @@ void count_allocation(const Kokkos_Profiling_SpaceHandle, const char*, const voi
                       const uint64_t) {
   ++g_allocations;
 }
+int g_serial_cycles = 0;
 void check_label(const char* name, const uint32_t, uint64_t*) {
   if (std::strncmp(name, "liftoff::", 9) != 0 && std::strncmp(name, "Kokkos::", 8) != 0)
     ++g_unlabelled;
+  if (std::strcmp(name, "liftoff::Multigrid::serial_cycle") == 0) ++g_serial_cycles;
 }
 
 void solve_allocates_nothing_and_labels_kernels() {
@@ -387,6 +389,60 @@ void solve_allocates_nothing_and_labels_kernels() {
   EXPECT_EQ(c.cycles, 3);
   EXPECT_EQ(g_allocations, 0);
   EXPECT_EQ(g_unlabelled, 0);
+}
+
+// The V-cycle's small levels in one launch (SerialCycle) against their separate launches: the
+// same bits and cycle counts, for Galerkin and transposed restriction, plain and Krylov, and
+// the V-cycles inside F-cycles, on a
+// grid whose serial part starts at level 1 (66 x 66) and one where it starts lower (161 x 110,
+// with uneven coarsening), and no allocation in the solve.
+void serial_cycle_gives_identical_bits() {
+  for (const auto& [nx, ny] : {std::pair<int, int>{66, 66}, std::pair<int, int>{161, 110}}) {
+    Stencil5 A;
+    test::build_model_problem(model(nx, ny, 30.0, 3.0), A);
+    for (int variant = 0; variant < 4; ++variant) {
+      HostView2D ref;
+      int ref_cycles = -1;
+      for (const bool serial : {false, true}) {
+        MultigridOptions opt;
+        opt.tolerance = 1e-9;
+        opt.transpose_restriction = variant == 1;
+        opt.krylov = variant == 2;
+        if (variant == 3) opt.cycle = MultigridOptions::Cycle::F;  // its inner V-cycles
+        opt.serial_small_levels = serial;
+        Multigrid mg;
+        mg.setup(nx, ny, opt);
+        View2D x("x", nx, ny);
+        test::fill_random(x, 0.0, 2.0, 5);
+        g_allocations = 0;
+        g_serial_cycles = 0;
+        Kokkos::Tools::Experimental::set_allocate_data_callback(count_allocation);
+        Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(check_label);
+        const MultigridResult r = mg.solve(A, x);
+        Kokkos::Tools::Experimental::set_allocate_data_callback(nullptr);
+        Kokkos::Tools::Experimental::set_begin_parallel_reduce_callback(nullptr);
+        SCOPED_TRACE(std::to_string(nx) + " x " + std::to_string(ny) + ", variant " +
+                     std::to_string(variant) + (serial ? ", serial" : ", separate"));
+        EXPECT_TRUE(r.converged);
+        EXPECT_EQ(g_allocations, 0);
+        // one SerialCycle per cycle where it is on (two per Krylov iteration), none otherwise
+        if (serial && variant == 3)
+          EXPECT_GT(g_serial_cycles, r.cycles);
+        else if (serial)
+          EXPECT_EQ(g_serial_cycles, r.cycles);
+        else
+          EXPECT_EQ(g_serial_cycles, 0);
+        auto hx = Kokkos::create_mirror_view_and_copy(HostSpace(), x);
+        if (!serial) {
+          ref = hx;
+          ref_cycles = r.cycles;
+          continue;
+        }
+        EXPECT_EQ(r.cycles, ref_cycles);
+        EXPECT_EQ(std::memcmp(hx.data(), ref.data(), sizeof(double) * hx.size()), 0);
+      }
+    }
+  }
 }
 
 // ---------------------------------------------------------------- failures
@@ -556,5 +612,6 @@ TEST(Multigrid, SolveAllocatesNothingAndLabelsKernels) {
   solve_allocates_nothing_and_labels_kernels();
 }
 TEST(Multigrid, FailuresNameLevelAndCycle) { failures_name_level_and_cycle(); }
+TEST(Multigrid, SerialCycleGivesIdenticalBits) { serial_cycle_gives_identical_bits(); }
 
 }  // namespace liftoff
