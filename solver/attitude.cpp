@@ -105,8 +105,10 @@ struct AttitudeSolver::Impl {
   View2D h_cv, h_xf, h_yf, P, P_base, pc;
   LinearSolverFn linear;
   double xg = 0.0, yg = 0.0, L = 0.0, W = 0.0, preload = 0.0;
-  // CML's minimum-spacing points: nodes (nudged), POIs, rail bounding-box centres.
+  // CML's minimum-spacing points: nodes (nudged), POIs, rail bounding-box centres; and the
+  // same as three arrays (min_spacing reads them two at a time).
   std::vector<PlanePoint> cml_points;
+  std::vector<double> cml_x, cml_y, cml_recess;
   // Every point whose spacing the Reynolds solve needs positive (CVs and faces).
   std::vector<PlanePoint> solver_points;
   int solves = 0;
@@ -303,6 +305,12 @@ void AttitudeSolver::setup(const Case& c, const Grid& grid, const OperatingPoint
     const double x = 0.5 * (x0 + x1), y = 0.5 * (y0 + y1);
     if (x >= 0.0 && x <= m.L && y >= 0.0 && y <= m.W) m.cml_points.push_back({x, y, shape.recess(x, y)});
   }
+  m.cml_x.clear(), m.cml_y.clear(), m.cml_recess.clear();
+  for (const PlanePoint& p : m.cml_points) {
+    m.cml_x.push_back(p.x);
+    m.cml_y.push_back(p.y);
+    m.cml_recess.push_back(p.recess);
+  }
 }
 
 void AttitudeSolver::set_operating_point(const OperatingPoint& op) {
@@ -370,13 +378,39 @@ long AttitudeSolver::reynolds_iteration_count() const { return impl_->reynolds_i
 long AttitudeSolver::linear_cycle_count() const { return impl_->linear_cycles; }
 
 void AttitudeSolver::min_spacing(const Attitude& a, double& s_m, double& x_m, double& y_m) const {
+  // The least spacing (plane_spacing + recess, the same operations) and the first point that
+  // has it: the minimum two points at a time, then a search for its first occurrence.
   const Impl& m = *impl_;
-  s_m = std::numeric_limits<double>::infinity();
-  x_m = y_m = 0.0;
-  for (const PlanePoint& p : m.cml_points) {
-    const double s = plane_spacing(a, m.L, m.W, p.x, p.y) + p.recess;
-    if (s < s_m) s_m = s, x_m = p.x, y_m = p.y;
+  const int n = static_cast<int>(m.cml_x.size());
+  const double* px = m.cml_x.data();
+  const double* py = m.cml_y.data();
+  const double* pr = m.cml_recess.data();
+  const double hw = 0.5 * m.W;
+  auto spacing = [&](const int k) {
+    return a.fly_height_m + a.pitch_rad * (m.L - px[k]) - a.roll_rad * (py[k] - hw) + pr[k];
+  };
+  const DoublePair fly = splat(a.fly_height_m), pitch = splat(a.pitch_rad),
+                   roll = splat(a.roll_rad), L = splat(m.L), half_w = splat(hw);
+  const double inf = std::numeric_limits<double>::infinity();
+  DoublePair least = splat(inf);
+  int k = 0;
+  for (; k + 1 < n; k += 2) {
+    const DoublePair s = fly + pitch * (L - load_pair(px + k)) -
+                         roll * (load_pair(py + k) - half_w) + load_pair(pr + k);
+    least = select_greater(least, s, s, least);  // s < least (NaN never)
   }
+  s_m = least.first() < least.second() ? least.first() : least.second();
+  for (; k < n; ++k) {
+    const double s = spacing(k);
+    if (s < s_m) s_m = s;
+  }
+  x_m = y_m = 0.0;
+  if (!(s_m < inf)) return;  // no point below +inf (as the search in order leaves it)
+  for (k = 0; k < n; ++k)
+    if (spacing(k) == s_m) {  // (its own value: a -0 and a +0 compare equal)
+      s_m = spacing(k), x_m = px[k], y_m = py[k];
+      return;
+    }
 }
 
 double AttitudeSolver::spacing_at(const Attitude& a, double x_m, double y_m) const {

@@ -5,6 +5,8 @@
 // converged loads, and a slider that cannot fly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 
@@ -120,6 +122,42 @@ void zero_speed_contact_carries_the_preload() {
   EXPECT_GT(r.min_spacing_m, 0.5 * c.contact.sigma_m);
   EXPECT_LT(r.min_spacing_m, 6.0 * c.contact.sigma_m);
   EXPECT_GT(r.loads.contact.real_area_m2, 0.0);
+}
+
+// AttitudeSolver::min_spacing (CML's minimum over the nodes, POIs and rail centres) against a
+// search over the nodes here: the least spacing, at its first node in CML's order (j, then i),
+// also where many nodes tie (a flat attitude over the flat rails), and the value at that point.
+void min_spacing_is_the_first_least_node() {
+  const Case c = taper_flat(49, 33);
+  AttitudeSolver s;
+  s.setup(c, op_of(c, 5400.0), AttitudeOptions{});
+  const Grid& g = s.grid();
+  const double L = c.slider.length_m, W = c.slider.width_m, nudge = 1e-8 * L;
+  const double pitches[4] = {0.0, 120e-6, -40e-6, 5e-6};
+  const double rolls[4] = {0.0, 3e-6, -2e-6, 0.0};
+  for (int t = 0; t < 4; ++t) {
+    Attitude a;
+    a.fly_height_m = 10e-9;
+    a.pitch_rad = pitches[t];
+    a.roll_rad = rolls[t];
+    double sm = 0.0, xm = 0.0, ym = 0.0;
+    s.min_spacing(a, sm, xm, ym);
+    double best = 1e300, bx = 0.0, by = 0.0;
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const double x = std::clamp(g.x.node_m[i], nudge, L - nudge);
+        const double y = std::clamp(g.y.node_m[j], nudge, W - nudge);
+        const double h = s.spacing_at(a, x, y);
+        if (h < best) best = h, bx = x, by = y;
+      }
+    SCOPED_TRACE("attitude " + std::to_string(t));
+    EXPECT_NEAR(sm, s.spacing_at(a, xm, ym), 1e-22);
+    EXPECT_LE(sm, best + 1e-22);  // the POIs and rail centres can only lower it
+    if (sm > best - 1e-22) {      // a node has it: the first one
+      EXPECT_EQ(xm, bx);
+      EXPECT_EQ(ym, by);
+    }
+  }
 }
 
 void poor_initial_guess_reaches_the_same_attitude() {
@@ -271,6 +309,7 @@ TEST(Attitude, ShearKernelEqualsHostLoop) { shear_kernel_equals_host_loop(); }
 TEST(Attitude, FlyHeightRisesWithRpmFallsWithPreload) { fly_height_rises_with_rpm_falls_with_preload(); }
 TEST(Attitude, ZeroSpeedContactCarriesThePreload) { zero_speed_contact_carries_the_preload(); }
 TEST(Attitude, PoorInitialGuess) { poor_initial_guess_reaches_the_same_attitude(); }
+TEST(Attitude, MinSpacingIsTheFirstLeastNode) { min_spacing_is_the_first_least_node(); }
 TEST(Attitude, CannotFly) { slider_that_cannot_fly_stops_with_a_message(); }
 
 }  // namespace liftoff
