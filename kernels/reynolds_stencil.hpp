@@ -527,14 +527,23 @@ struct ReynoldsInputBadCount {
   }
 };
 
-/// out(i, j) = scale * ref(i, j): the bearing numbers at a new disk speed (they are linear in
-/// the speed), without a new set-up.
-struct ReynoldsScaleField {
-  View2D out;
-  ConstView2D ref;
+/// out = scale * ref for the x-face (nx + 1, ny) and y-face (nx, ny + 1) fields at once, over
+/// (nx + 1) x (ny + 1): the bearing numbers at a new disk speed (they are linear in the speed),
+/// without a new set-up.
+struct ReynoldsScaleFaces {
+  View2D out_x, out_y;
+  ConstView2D ref_x, ref_y;
   double scale;
+  int nx = 0, ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
-    out(i, j) = scale * ref(i, j);
+    if (j < ny) out_x(i, j) = scale * ref_x(i, j);
+    if (i < nx) out_y(i, j) = scale * ref_y(i, j);
+  }
+  /// Row i whole (host backends): the two fields' rows as two loops.
+  KOKKOS_INLINE_FUNCTION void row(const int i, const int) const {
+    for (int j = 0; j < ny; ++j) out_x(i, j) = scale * ref_x(i, j);
+    if (i < nx)
+      for (int j = 0; j <= ny; ++j) out_y(i, j) = scale * ref_y(i, j);
   }
 };
 

@@ -147,10 +147,9 @@ void ReynoldsSolver::set_speed_scale(double scale) {
   if (scale == speed_scale_) return;
   speed_scale_ = scale;
   bn_.lambda_centre = scale * lambda_centre_ref_;
-  for_nodes("liftoff::Reynolds::scale_lambda_x", nx_ + 1, ny_,
-                       ReynoldsScaleField{bn_.lambda_xface, lam_x_ref_, scale});
-  for_nodes("liftoff::Reynolds::scale_lambda_y", nx_, ny_ + 1,
-                       ReynoldsScaleField{bn_.lambda_yface, lam_y_ref_, scale});
+  for_nodes("liftoff::Reynolds::scale_lambda", nx_ + 1, ny_ + 1,
+            ReynoldsScaleFaces{bn_.lambda_xface, bn_.lambda_yface, lam_x_ref_, lam_y_ref_, scale,
+                               nx_, ny_});
 }
 
 void ReynoldsSolver::set_tolerance(double tolerance, bool quadratic_stop) {
