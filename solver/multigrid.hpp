@@ -124,6 +124,9 @@ class Multigrid {
   void build_hierarchy();
   // relaxation (multigrid_relax.cpp)
   void relax(int l, int sweeps);
+  /// Level lev's ZebraRelaxSerial (one work item relaxing the whole level `sweeps` times).
+  template <bool Nine>
+  static ZebraRelaxSerial<Nine> serial_relax(const Level& lev, int sweeps);
   void sweep_direction(int l, int direction);
   /// Factors level l's blocked lines into its packs (LineFactor) and records their failed
   /// pivots (Level::pack_bad).

@@ -71,6 +71,24 @@ void Multigrid::pack_lines(int l) {
   }
 }
 
+template <bool Nine>
+ZebraRelaxSerial<Nine> Multigrid::serial_relax(const Level& lev, int sweeps) {
+  ZebraRelaxSerial<Nine> op;
+  op.A = lev.A;
+  op.x = lev.x;
+  op.work = lev.work;
+  op.nx = lev.nx;
+  op.ny = lev.ny;
+  op.sweeps = sweeps;
+  for (int d = 0; d < 2; ++d) {
+    op.pack[d] = lev.pack[d];
+    op.block[d] = lev.line_block[d];
+    op.pack_colour1[d] = lev.pack_colour1[d];
+    for (int c = 0; c < 2; ++c) op.pack_bad[d][c] = lev.pack_bad[d][c];
+  }
+  return op;
+}
+
 void Multigrid::plan_serial_cycle() {
   serial_valid_ = false;
   serial_from_ = -1;
@@ -91,18 +109,7 @@ void Multigrid::build_serial_cycle() {
   sc.n = levels() - first;
   for (int k = 0; k < sc.n; ++k) {
     const Level& lev = levels_[first + k];
-    ZebraRelaxSerial<true>& r = sc.relax[k];
-    r.A = lev.A;
-    r.x = lev.x;
-    r.work = lev.work;
-    r.nx = lev.nx;
-    r.ny = lev.ny;
-    for (int d = 0; d < 2; ++d) {
-      r.pack[d] = lev.pack[d];
-      r.block[d] = lev.line_block[d];
-      r.pack_colour1[d] = lev.pack_colour1[d];
-      for (int c = 0; c < 2; ++c) r.pack_bad[d][c] = lev.pack_bad[d][c];
-    }
+    sc.relax[k] = serial_relax<true>(lev, 0);  // SerialCycle passes the sweeps
     sc.rows[k] = lev.nx;
     if (k + 1 == sc.n) break;  // the coarsest level: relaxation only
     const Level& c = levels_[first + k + 1];
@@ -172,26 +179,12 @@ void Multigrid::relax(int l, int sweeps) {
   if (sweeps > 0 && static_cast<long>(lev.nx) * lev.ny <= kSerialRelaxCells) {
     int failure = 0;
     const RangePolicy one(0, 1);
-    auto serial = [&](auto op) {
-      op.A = lev.A;
-      op.x = lev.x;
-      op.work = lev.work;
-      op.nx = lev.nx;
-      op.ny = lev.ny;
-      op.sweeps = sweeps;
-      for (int d = 0; d < 2; ++d) {
-        op.pack[d] = lev.pack[d];
-        op.block[d] = lev.line_block[d];
-        op.pack_colour1[d] = lev.pack_colour1[d];
-        for (int c = 0; c < 2; ++c) op.pack_bad[d][c] = lev.pack_bad[d][c];
-      }
-      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one, op,
-                              Kokkos::Max<int>(failure));
-    };
     if (l == 0)
-      serial(ZebraRelaxSerial<false>{});
+      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one,
+                              serial_relax<false>(lev, sweeps), Kokkos::Max<int>(failure));
     else
-      serial(ZebraRelaxSerial<true>{});
+      Kokkos::parallel_reduce("liftoff::LineSmoother::relax_small", one,
+                              serial_relax<true>(lev, sweeps), Kokkos::Max<int>(failure));
     if (failure > 0) {
       const int direction = failure >= kSerialRelaxDirection ? 1 : 0;
       throw_zero_pivot(l, direction, failure - direction * kSerialRelaxDirection - 1);
