@@ -772,19 +772,22 @@ struct RestrictResidual {
   KOKKOS_FORCEINLINE_FUNCTION void interior(const int I, const int J) const {
     const int fi = 2 * I, fj = 2 * J;
     double sum = 0.0;
-    auto add = [&](const double w, const int pi, const int pj) {
-      if (w != 0.0) sum += w * r(pi, pj);
-    };
-    add(P.w11(fi - 1, fj - 1), fi - 1, fj - 1);
-    add(P.w10(fi - 1, fj), fi - 1, fj);
-    add(P.w10(fi - 1, fj + 1), fi - 1, fj + 1);
+    add(sum, P.w11(fi - 1, fj - 1), fi - 1, fj - 1);
+    add(sum, P.w10(fi - 1, fj), fi - 1, fj);
+    add(sum, P.w10(fi - 1, fj + 1), fi - 1, fj + 1);
     for (int pi = fi; pi <= fi + 1; ++pi) {
-      add(P.w01(pi, fj - 1), pi, fj - 1);
-      add(P.w00(pi, fj), pi, fj);
-      add(P.w00(pi, fj + 1), pi, fj + 1);
+      add(sum, P.w01(pi, fj - 1), pi, fj - 1);
+      add(sum, P.w00(pi, fj), pi, fj);
+      add(sum, P.w00(pi, fj + 1), pi, fj + 1);
     }
     bc(I, J) = sum;
     xc(I, J) = 0.0;
+  }
+  /// sum += w r(pi, pj) where w != 0 (a member, not a lambda: GCC does not always inline a
+  /// lambda once the row sits inside a bigger kernel such as SerialCycle).
+  KOKKOS_FORCEINLINE_FUNCTION void add(double& sum, const double w, const int pi,
+                                       const int pj) const {
+    if (w != 0.0) sum += w * r(pi, pj);
   }
 
   /// Coarse row I whole (for_nodes on host backends; nJ coarse columns).
