@@ -298,17 +298,23 @@ struct ReynoldsFaceFluxesFor {
 
 /// Per-node assembly and residual from the face fluxes of ReynoldsFaceFluxes (run that first
 /// on the same P). Views: P, h_cv in metres (scaled by inv_hm); area (nx, ny); squeeze:
-/// R += sq0 area H P - sold (sold precomputed).
+/// R += sq0 area H P - sold (sold precomputed). With assemble, x0 (where not empty) is set to
+/// zero as well: the start of the linear solve for the step (one pass instead of a fill).
 struct ReynoldsAssemble {
   ConstView2D P, h_cv, area, sold;
   ConstView2D Jx, dLx, dRx, Jy, dLy, dRy;
   View2D aP, aE, aW, aN, aS, b, R;
+  View2D x0;
   double inv_hm = 1.0;
   double sq0 = 0.0;
   int nx = 0, ny = 0;
   bool y_zero_flux = false, assemble = true;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j) const {
+    if (assemble && x0.data() != nullptr) x0(i, j) = 0.0;
+    node_or_boundary(i, j);
+  }
+  KOKKOS_INLINE_FUNCTION void node_or_boundary(const int i, const int j) const {
     const bool dirichlet = i == 0 || i == nx - 1 || (!y_zero_flux && (j == 0 || j == ny - 1));
     if (dirichlet) {
       const double r = P(i, j) - 1.0;
@@ -363,18 +369,20 @@ struct ReynoldsAssemble {
 
   /// Row i whole (for_nodes on host backends): its interior nodes through node<true>.
   KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const {
+    if (assemble && x0.data() != nullptr)
+      for (int j = 0; j < ny; ++j) x0(i, j) = 0.0;
     if (i == 0 || i == nx - 1 || ny < 3) {
-      for (int j = 0; j < ny; ++j) (*this)(i, j);
+      for (int j = 0; j < ny; ++j) node_or_boundary(i, j);
       return;
     }
-    (*this)(i, 0);
+    node_or_boundary(i, 0);
     if (assemble && sq0 != 0.0)
       interior_run<kFixedFlags | kAssembleFlag | kSqueezeFlag>(i);
     else if (assemble)
       interior_run<kFixedFlags | kAssembleFlag>(i);
     else
       interior_run<0>(i);
-    (*this)(i, ny - 1);
+    node_or_boundary(i, ny - 1);
   }
 
   /// The interior nodes of row i (node<true, Flags>).

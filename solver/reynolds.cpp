@@ -333,6 +333,7 @@ ReynoldsSolver::Assembly ReynoldsSolver::make_assembly(ConstView2D h_cv, ConstVi
   c.Jy = flux_.Jy; c.dLy = flux_.dLy; c.dRy = flux_.dRy;
   c.aP = A_.aP; c.aE = A_.aE; c.aW = A_.aW; c.aN = A_.aN; c.aS = A_.aS; c.b = A_.b;
   c.R = R_;
+  c.x0 = dP_;  // zeroed by each assembly: the Newton step's linear solve starts from it
   c.inv_hm = 1.0 / hm_;
   c.sq0 = sq0;
   c.nx = nx_;
@@ -439,7 +440,8 @@ SolveStats ReynoldsSolver::solve_impl(ConstView2D h_cv, ConstView2D h_xface, Con
     // linear solve for the step, to the forcing term of this iteration
     mg_.set_tolerance(single_step ? std::fmax(opt_.linearized_tolerance, opt_.multigrid.tolerance)
                                   : forcing(it, r, r_prev));
-    Kokkos::deep_copy(dP, 0.0);
+    // dP = 0, the linear solve's start: set by the assembly just run (residual_at(P, true)
+    // starts every iteration; the line search's residuals do not assemble)
     const LinearSolveReport lr = linear_solve(st);
     const double rho = lr.initial_residual > 0.0 ? lr.final_residual / lr.initial_residual : 0.0;
     st.linear_cycles += lr.cycles;
