@@ -985,11 +985,14 @@ struct KrylovMatVec {
   }
 };
 
+// Each kernel that writes a vector the next preconditioner application reads also zeroes
+// that application's output (`zero`: the cycle starts from it), instead of a separate fill.
+
 /// BiCGStab (re)start from the residual f: r = rhat = f and p = f (what KrylovDirection gives
 /// from p = v = 0 with beta = 0: f + 0, so a -0 in f becomes +0 in p as it does there);
-/// prr(i) = sum_j rhat r. One pass instead of two copies, two fills and two kernels.
+/// prr(i) = sum_j rhat r; zero = 0. One pass instead of two copies, two fills and two kernels.
 struct KrylovRestart {
-  View2D f, r, rhat, p;
+  View2D f, r, rhat, p, zero;
   View1D prr;
   int ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
@@ -999,25 +1002,29 @@ struct KrylovRestart {
       r(i, j) = v;
       rhat(i, j) = v;
       p(i, j) = v + 0.0;
+      zero(i, j) = 0.0;
       d += v * v;
     }
     prr(i) = d;
   }
 };
 
-/// p = r + beta (p - omega v).
+/// p = r + beta (p - omega v); zero = 0.
 struct KrylovDirection {
-  View2D p, r, v;
+  View2D p, r, v, zero;
   double beta = 0.0, omega = 0.0;
   int ny = 0;
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
-    for (int j = 0; j < ny; ++j) p(i, j) = r(i, j) + beta * (p(i, j) - omega * v(i, j));
+    for (int j = 0; j < ny; ++j) {
+      p(i, j) = r(i, j) + beta * (p(i, j) - omega * v(i, j));
+      zero(i, j) = 0.0;
+    }
   }
 };
 
-/// s = r - alpha v, pss(i) = sum_j s s.
+/// s = r - alpha v, pss(i) = sum_j s s; zero = 0.
 struct KrylovHalfStep {
-  View2D s, r, v;
+  View2D s, r, v, zero;
   double alpha = 0.0;
   View1D pss;
   int ny = 0;
@@ -1026,6 +1033,7 @@ struct KrylovHalfStep {
     for (int j = 0; j < ny; ++j) {
       const double val = r(i, j) - alpha * v(i, j);
       s(i, j) = val;
+      zero(i, j) = 0.0;
       ss += val * val;
     }
     pss(i) = ss;

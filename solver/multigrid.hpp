@@ -146,7 +146,9 @@ class Multigrid {
 
   // BiCGStab (multigrid_solve.cpp), vectors on the finest level (allocated when krylov)
   MultigridResult solve_krylov(const Stencil5& A, View2D x);
-  void precondition(const View2D& in, const View2D& out);  ///< out = one cycle on A e = in
+  /// out = one cycle on A e = in, from out = 0: the caller zeroes out (the Krylov kernel that
+  /// writes `in` does it).
+  void precondition(const View2D& in, const View2D& out);
   double sum_partial(const View1D& partial);  ///< fixed-order host sum over fine rows
   View2D kr_, krhat_, kp_, kv_, ks_, kt_, kph_, ksh_;
 

@@ -214,8 +214,7 @@ void Multigrid::precondition(const View2D& in, const View2D& out) {
   Level& f = levels_[0];
   const View2D b = f.A.b, x = f.x;
   f.A.b = in;
-  f.x = out;
-  Kokkos::deep_copy(out, 0.0);
+  f.x = out;  // zero: the caller's last kernel zeroed it
   cycle(0, options_.cycle);
   f.A.b = b;
   f.x = x;
@@ -250,14 +249,14 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
       if (!r_fresh) residual(0, false);
       r_fresh = false;
       Kokkos::parallel_for("liftoff::Multigrid::krylov_restart", rows,
-                           KrylovRestart{f.r, kr_, krhat_, kp_, f.partial, ny});
+                           KrylovRestart{f.r, kr_, krhat_, kp_, kph_, f.partial, ny});
       rho = sum_partial(f.partial);
       alpha = omega = 1.0;
       restart = false;
       if (rho == 0.0) break;
     }
     cycle_index_ = ++iteration;
-    precondition(kp_, kph_);
+    precondition(kp_, kph_);  // kph_ zeroed by the restart or the last direction
     Kokkos::parallel_for("liftoff::Multigrid::krylov_matvec", rows,
                          KrylovMatVec{f.A, kph_, kv_, krhat_, f.partial, f.partial2, nx, ny});
     const double rhat_v = sum_partial(f.partial);
@@ -268,7 +267,7 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
     }
     alpha = rho / rhat_v;
     Kokkos::parallel_for("liftoff::Multigrid::krylov_half_step", rows,
-                         KrylovHalfStep{ks_, kr_, kv_, alpha, f.partial, ny});
+                         KrylovHalfStep{ks_, kr_, kv_, ksh_, alpha, f.partial, ny});
     const double half_norm = std::sqrt(sum_partial(f.partial));
     if (half_norm <= target) {
       // converged at the half step: x += alpha M^{-1} p, one cycle instead of two (the
@@ -281,7 +280,7 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
       check_residual(norm, res.initial_residual, iteration, "BiCGStab half step");
       break;
     }
-    precondition(ks_, ksh_);
+    precondition(ks_, ksh_);  // ksh_ zeroed by the half step
     Kokkos::parallel_for("liftoff::Multigrid::krylov_matvec", rows,
                          KrylovMatVec{f.A, ksh_, kt_, ks_, f.partial, f.partial2, nx, ny});
     const double ts = sum_partial(f.partial);
@@ -302,7 +301,7 @@ MultigridResult Multigrid::solve_krylov(const Stencil5& A, View2D x) {
     const double beta = (rho_new / rho) * (alpha / omega);
     rho = rho_new;
     Kokkos::parallel_for("liftoff::Multigrid::krylov_direction", rows,
-                         KrylovDirection{kp_, kr_, kv_, beta, omega, ny});
+                         KrylovDirection{kp_, kr_, kv_, kph_, beta, omega, ny});
   }
   // the true residual (the recursion's drifts from it near machine precision)
   res.history.back() = residual(0);
