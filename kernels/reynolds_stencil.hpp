@@ -504,10 +504,15 @@ struct ReynoldsInputBadCount {
   ConstView2D h_cv, h_xface, h_yface, P;
   int nx = 0, ny = 0;
   bool with_pressure = false;
+  bool with_spacing = true;  ///< false: P alone, over the nx x ny range
   KOKKOS_INLINE_FUNCTION static int bad(const double v) {
     return !(v > 0.0 && v <= kmath::kFiniteMax);
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {
+    if (!with_spacing) {
+      n += bad(P(i, j));
+      return;
+    }
     if (j < ny) n += bad(h_xface(i, j));
     if (i < nx) {
       n += bad(h_yface(i, j));
@@ -524,6 +529,11 @@ struct ReynoldsInputBadCount {
   }
   KOKKOS_INLINE_FUNCTION void row(const int i, int, int& n) const {
     double c = 0.0;
+    if (!with_spacing) {
+      for (int j = 0; j < ny; ++j) c += bad_as_double(P(i, j));
+      n += static_cast<int>(c);
+      return;
+    }
     for (int j = 0; j < ny; ++j) c += bad_as_double(h_xface(i, j));
     if (i < nx) {
       for (int j = 0; j <= ny; ++j) c += bad_as_double(h_yface(i, j));

@@ -44,28 +44,72 @@ struct SpacingFunctor {
   }
   /// Row i whole (for_nodes on host backends): the plane's x part, h_te + pitch (L - x), taken
   /// once per row; plane() adds the same two terms in the same order, so the bits agree.
-  KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const {
+  KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int) const { row_counting<false>(i); }
+  /// The same, counting the spacings that are not positive and finite (reduce_nodes; each
+  /// value is counted as it is stored).
+  KOKKOS_FORCEINLINE_FUNCTION void row(const int i, const int, int& bad) const {
+    bad += static_cast<int>(row_counting<true>(i));
+  }
+  /// (i, j) with the count (device backends): the values stored by operator()(i, j).
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& bad) const {
+    (*this)(i, j);
+    double n = 0.0;
+    if (cv_only) {
+      n += bad_value(h_cv(i, j));
+    } else {
+      if (j < ny) n += bad_value(h_xface(i, j));
+      if (j < ny && i < nx) n += bad_value(h_cv(i, j));
+      if (i < nx) n += bad_value(h_yface(i, j));
+    }
+    bad += static_cast<int>(n);
+  }
+
+ private:
+  /// 1 for a spacing that is not positive and finite (zero, negative, NaN, +-inf), else 0, as
+  /// a double: the rows count in a double (exact for whole numbers this small), for which GCC
+  /// vectorises the loops.
+  KOKKOS_FORCEINLINE_FUNCTION static double bad_value(const double v) {
+    return (v > 0.0 && v <= kmath::kFiniteMax) ? 0.0 : 1.0;
+  }
+  /// Row i; with Count, returns the number of bad values stored (else 0).
+  template <bool Count>
+  KOKKOS_FORCEINLINE_FUNCTION double row_counting(const int i) const {
     const ReferencePlane& q = plane;
+    double n = 0.0;
     if (cv_only) {
       const double ac = q.fly_height_m + q.pitch_rad * (q.length_m - centre_x(i));
-      for (int j = 0; j < ny; ++j)
-        h_cv(i, j) = (ac - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_cv(i, j);
-      return;
+      for (int j = 0; j < ny; ++j) {
+        const double v = (ac - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_cv(i, j);
+        h_cv(i, j) = v;
+        if constexpr (Count) n += bad_value(v);
+      }
+      return n;
     }
     const double ax = q.fly_height_m + q.pitch_rad * (q.length_m - face_x(i));
     if (i < nx) {
       const double ac = q.fly_height_m + q.pitch_rad * (q.length_m - centre_x(i));
       for (int j = 0; j < ny; ++j) {
         const double ry = q.roll_rad * (centre_y(j) - q.half_width_m);
-        h_xface(i, j) = (ax - ry) + recess_xface(i, j);
-        h_cv(i, j) = (ac - ry) + recess_cv(i, j);
+        const double vx = (ax - ry) + recess_xface(i, j), vc = (ac - ry) + recess_cv(i, j);
+        h_xface(i, j) = vx;
+        h_cv(i, j) = vc;
+        if constexpr (Count) n += bad_value(vx) + bad_value(vc);
       }
-      for (int j = 0; j <= ny; ++j)
-        h_yface(i, j) = (ac - q.roll_rad * (face_y(j) - q.half_width_m)) + recess_yface(i, j);
+      double m = 0.0;
+      for (int j = 0; j <= ny; ++j) {
+        const double v = (ac - q.roll_rad * (face_y(j) - q.half_width_m)) + recess_yface(i, j);
+        h_yface(i, j) = v;
+        if constexpr (Count) m += bad_value(v);
+      }
+      n += m;
     } else {
-      for (int j = 0; j < ny; ++j)
-        h_xface(i, j) = (ax - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_xface(i, j);
+      for (int j = 0; j < ny; ++j) {
+        const double v = (ax - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_xface(i, j);
+        h_xface(i, j) = v;
+        if constexpr (Count) n += bad_value(v);
+      }
     }
+    return n;
   }
 };
 

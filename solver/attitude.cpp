@@ -149,8 +149,9 @@ struct AttitudeSolver::Impl {
   /// the pressure's linearised response from the current P (a solution at a nearby attitude),
   /// one Newton step (ReynoldsSolver::linearized_steady), for the Jacobians.
   AttitudeLoads evaluate(const Attitude& a, bool linearized = false) {
-    compute_spacing(clr, a, h_cv, h_xf, h_yf);
+    const int bad_spacing = compute_spacing_checked(clr, a, h_cv, h_xf, h_yf);
     if (op.rpm > 0.0) {
+      if (bad_spacing == 0) rey.assume_spacing_checked();  // else the solve names the entry
       const SolveStats st = linearized ? rey.linearized_steady(h_cv, h_xf, h_yf, P)
                                        : rey.solve_steady(h_cv, h_xf, h_yf, P);
       ++(linearized ? linearized_solves : solves);
@@ -339,7 +340,8 @@ void AttitudeSolver::set_disk_rpm(double rpm) {
 AttitudeLoads AttitudeSolver::evaluate_transient(const Attitude& a, const TransientHistory& hist) {
   Impl& m = *impl_;
   if (!(m.setup_rpm > 0.0)) set_disk_rpm(m.op.rpm);
-  compute_spacing(m.clr, a, m.h_cv, m.h_xf, m.h_yf);
+  if (compute_spacing_checked(m.clr, a, m.h_cv, m.h_xf, m.h_yf) == 0)
+    m.rey.assume_spacing_checked();  // else the solve names the bad entry
   const SolveStats st = m.rey.solve_transient(m.h_cv, m.h_xf, m.h_yf, hist, m.P);
   ++m.solves;
   m.reynolds_iterations += st.iterations;

@@ -645,8 +645,9 @@ SpacingFunctor spacing_functor(const Clearance& c, const Attitude& a) {
 }
 }  // namespace
 
-void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D h_xface,
-                     View2D h_yface) {
+namespace {
+SpacingFunctor spacing_fields_functor(const Clearance& c, const Attitude& a, View2D h_cv,
+                                      View2D h_xface, View2D h_yface) {
   const int nx = c.grid.nx(), ny = c.grid.ny();
   LIFTOFF_REQUIRE(static_cast<int>(h_cv.extent(0)) == nx && static_cast<int>(h_cv.extent(1)) == ny,
                   "h_cv must be (nx, ny)");
@@ -660,7 +661,22 @@ void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D 
   f.h_cv = h_cv;
   f.h_xface = h_xface;
   f.h_yface = h_yface;
-  for_nodes("liftoff::Spacing::compute", nx + 1, ny + 1, f);
+  return f;
+}
+}  // namespace
+
+int compute_spacing_checked(const Clearance& c, const Attitude& a, View2D h_cv, View2D h_xface,
+                            View2D h_yface) {
+  int bad = 0;
+  reduce_nodes<int>("liftoff::Spacing::compute_checked", c.grid.nx() + 1, c.grid.ny() + 1,
+                    spacing_fields_functor(c, a, h_cv, h_xface, h_yface), bad);
+  return bad;
+}
+
+void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D h_xface,
+                     View2D h_yface) {
+  for_nodes("liftoff::Spacing::compute", c.grid.nx() + 1, c.grid.ny() + 1,
+            spacing_fields_functor(c, a, h_cv, h_xface, h_yface));
 }
 
 void compute_spacing_cv(const Clearance& c, const Attitude& a, View2D h_cv) {

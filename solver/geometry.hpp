@@ -143,6 +143,11 @@ void compute_spacing(const Clearance& c, const Attitude& a, View2D h_cv, View2D 
 /// h_cv alone (nx, ny), the same values as compute_spacing's (the squeeze term's history level).
 void compute_spacing_cv(const Clearance& c, const Attitude& a, View2D h_cv);
 
+/// compute_spacing that also returns how many of the three fields' entries are not positive
+/// and finite (counted as they are written: ReynoldsSolver::assume_spacing_checked).
+int compute_spacing_checked(const Clearance& c, const Attitude& a, View2D h_cv, View2D h_xface,
+                            View2D h_yface);
+
 /// Area of each distinct recess level (m^2) for the summary (exact polygon areas minus overlaps,
 /// estimated from the rasterisation).
 std::vector<RecessLevel> recess_levels(const Clearance& c);

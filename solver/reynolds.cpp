@@ -232,7 +232,9 @@ LinearSolveReport ReynoldsSolver::linear_solve(SolveStats& st) {
 }
 
 void ReynoldsSolver::check_inputs(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface,
-                                  ConstView2D P) const {
+                                  ConstView2D P) {
+  const bool spacing_known_good = spacing_checked_;
+  spacing_checked_ = false;
   LIFTOFF_REQUIRE(static_cast<int>(h_cv.extent(0)) == nx_ && static_cast<int>(h_cv.extent(1)) == ny_ &&
                       static_cast<int>(h_xface.extent(0)) == nx_ + 1 &&
                       static_cast<int>(h_xface.extent(1)) == ny_ &&
@@ -241,8 +243,16 @@ void ReynoldsSolver::check_inputs(ConstView2D h_cv, ConstView2D h_xface, ConstVi
                   "ReynoldsSolver: spacing fields have the wrong shape");
   const bool with_pressure = P.data() != nullptr;
   int bad = 0;
-  reduce_nodes<int>("liftoff::Reynolds::check_inputs", nx_ + 1, ny_ + 1,
-                    ReynoldsInputBadCount{h_cv, h_xface, h_yface, P, nx_, ny_, with_pressure}, bad);
+  if (spacing_known_good) {
+    if (with_pressure)
+      reduce_nodes<int>("liftoff::Reynolds::check_pressure", nx_, ny_,
+                        ReynoldsInputBadCount{h_cv, h_xface, h_yface, P, nx_, ny_, true, false},
+                        bad);
+  } else {
+    reduce_nodes<int>("liftoff::Reynolds::check_inputs", nx_ + 1, ny_ + 1,
+                      ReynoldsInputBadCount{h_cv, h_xface, h_yface, P, nx_, ny_, with_pressure},
+                      bad);
+  }
   if (bad == 0) return;
   // the diagnosis on the host: the first bad spacing entry (field by field), else the pressure
   const ConstView2D fields[3] = {h_cv, h_xface, h_yface};

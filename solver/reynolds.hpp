@@ -130,6 +130,11 @@ class ReynoldsSolver {
   /// solve the Stencil5 for the delta (x = 0 on entry) and return what it did.
   void set_linear_solver(LinearSolverFn fn) { linear_ = std::move(fn); }
 
+  /// The next solve's spacing fields are known to be positive and finite (the caller counted
+  /// them as it computed them: compute_spacing_checked), so its input check covers P only.
+  /// For that one solve (or residual_norm) only.
+  void assume_spacing_checked() { spacing_checked_ = true; }
+
   /// Steady solve. Spacings in metres: h_cv (nx, ny), h_xface (nx+1, ny), h_yface (nx, ny+1).
   /// P (nx, ny) is the initial guess on entry (P = 1 everywhere is fine) and the solution on
   /// exit. Throws liftoff::Error naming node, position and iteration on a non-positive or
@@ -194,8 +199,10 @@ class ReynoldsSolver {
   SolveStats solve_impl(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, double sq0,
                         bool single_step,
                         View2D P);
-  /// Throws with the first bad entry when a spacing (or P, unless empty) is not positive and finite.
-  void check_inputs(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, ConstView2D P) const;
+  /// Throws with the first bad entry when a spacing (or P, unless empty) is not positive and
+  /// finite; after assume_spacing_checked() the next call checks P alone.
+  void check_inputs(ConstView2D h_cv, ConstView2D h_xface, ConstView2D h_yface, ConstView2D P);
+  bool spacing_checked_ = false;  ///< assume_spacing_checked(), for the next solve only
   [[noreturn]] void fail_at_bad_node(ConstView2D P, int iteration, const std::string& what) const;
 
   Grid grid_;

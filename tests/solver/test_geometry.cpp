@@ -3,6 +3,8 @@
 // spacing kernel.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -527,6 +529,31 @@ void spacing_kernel_matches_host_formula() {
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) differ += m_cv2(i, j) != m_cv(i, j);
   EXPECT_EQ(differ, 0);
+  // compute_spacing_checked: the same fields, and the count of entries that are not positive
+  // (none here; with the slider lowered into the disk, as many as a host count finds)
+  View2D c_cv("c_cv", nx, ny), c_xf("c_xf", nx + 1, ny), c_yf("c_yf", nx, ny + 1);
+  EXPECT_EQ(compute_spacing_checked(c, a, c_cv, c_xf, c_yf), 0);
+  auto same = [](const View2D& u, const View2D& v) {
+    auto hu = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), u);
+    auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    return std::memcmp(hu.data(), hv.data(), sizeof(double) * hu.size()) == 0;
+  };
+  EXPECT_TRUE(same(c_cv, h_cv) && same(c_xf, h_xf) && same(c_yf, h_yf));
+  double least = 1e300;  // the least spacing of the three fields at a
+  for (const View2D& v : {h_cv, h_xf, h_yf}) {
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    for (size_t k = 0; k < h.size(); ++k) least = std::min(least, h.data()[k]);
+  }
+  Attitude deep = a;  // lowered 20 nm past the disk at the least spacing
+  deep.fly_height_m = a.fly_height_m - least - 20 * nm;
+  const int counted = compute_spacing_checked(c, deep, c_cv, c_xf, c_yf);
+  int host_count = 0;
+  for (const View2D& v : {c_cv, c_xf, c_yf}) {
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    for (size_t k = 0; k < h.size(); ++k) host_count += !(h.data()[k] > 0.0);
+  }
+  EXPECT_GT(host_count, 0);
+  EXPECT_EQ(counted, host_count);
 }
 
 void recess_levels_group_rails() {
