@@ -506,7 +506,7 @@ struct ReynoldsInputBadCount {
   bool with_pressure = false;
   bool with_spacing = true;  ///< false: P alone, over the nx x ny range
   KOKKOS_INLINE_FUNCTION static int bad(const double v) {
-    return !(v > 0.0 && v <= kmath::kFiniteMax);
+    return static_cast<int>(kmath::not_positive_finite(v));
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const int j, int& n) const {
     if (!with_spacing) {
@@ -522,24 +522,21 @@ struct ReynoldsInputBadCount {
       }
     }
   }
-  /// Row i of the (nx + 1) x (ny + 1) range (host backends), field by field. The count runs in
-  /// a double (exact: whole numbers far below 2^53), for which GCC vectorises the loops.
-  KOKKOS_INLINE_FUNCTION static double bad_as_double(const double v) {
-    return (v > 0.0 && v <= kmath::kFiniteMax) ? 0.0 : 1.0;
-  }
+  /// Row i of the (nx + 1) x (ny + 1) range (host backends), field by field, counted in a
+  /// double (kmath::not_positive_finite) so that the loops vectorise.
   KOKKOS_INLINE_FUNCTION void row(const int i, int, int& n) const {
     double c = 0.0;
     if (!with_spacing) {
-      for (int j = 0; j < ny; ++j) c += bad_as_double(P(i, j));
+      for (int j = 0; j < ny; ++j) c += kmath::not_positive_finite(P(i, j));
       n += static_cast<int>(c);
       return;
     }
-    for (int j = 0; j < ny; ++j) c += bad_as_double(h_xface(i, j));
+    for (int j = 0; j < ny; ++j) c += kmath::not_positive_finite(h_xface(i, j));
     if (i < nx) {
-      for (int j = 0; j <= ny; ++j) c += bad_as_double(h_yface(i, j));
-      for (int j = 0; j < ny; ++j) c += bad_as_double(h_cv(i, j));
+      for (int j = 0; j <= ny; ++j) c += kmath::not_positive_finite(h_yface(i, j));
+      for (int j = 0; j < ny; ++j) c += kmath::not_positive_finite(h_cv(i, j));
       if (with_pressure)
-        for (int j = 0; j < ny; ++j) c += bad_as_double(P(i, j));
+        for (int j = 0; j < ny; ++j) c += kmath::not_positive_finite(P(i, j));
     }
     n += static_cast<int>(c);
   }

@@ -55,23 +55,18 @@ struct SpacingFunctor {
     (*this)(i, j);
     double n = 0.0;
     if (cv_only) {
-      n += bad_value(h_cv(i, j));
+      n += kmath::not_positive_finite(h_cv(i, j));
     } else {
-      if (j < ny) n += bad_value(h_xface(i, j));
-      if (j < ny && i < nx) n += bad_value(h_cv(i, j));
-      if (i < nx) n += bad_value(h_yface(i, j));
+      if (j < ny) n += kmath::not_positive_finite(h_xface(i, j));
+      if (j < ny && i < nx) n += kmath::not_positive_finite(h_cv(i, j));
+      if (i < nx) n += kmath::not_positive_finite(h_yface(i, j));
     }
     bad += static_cast<int>(n);
   }
 
  private:
-  /// 1 for a spacing that is not positive and finite (zero, negative, NaN, +-inf), else 0, as
-  /// a double: the rows count in a double (exact for whole numbers this small), for which GCC
-  /// vectorises the loops.
-  KOKKOS_FORCEINLINE_FUNCTION static double bad_value(const double v) {
-    return (v > 0.0 && v <= kmath::kFiniteMax) ? 0.0 : 1.0;
-  }
-  /// Row i; with Count, returns the number of bad values stored (else 0).
+  /// Row i; with Count, returns the number of bad values stored (else 0), counted in a
+  /// double per loop (kmath::not_positive_finite) so that the loops vectorise.
   template <bool Count>
   KOKKOS_FORCEINLINE_FUNCTION double row_counting(const int i) const {
     const ReferencePlane& q = plane;
@@ -81,7 +76,7 @@ struct SpacingFunctor {
       for (int j = 0; j < ny; ++j) {
         const double v = (ac - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_cv(i, j);
         h_cv(i, j) = v;
-        if constexpr (Count) n += bad_value(v);
+        if constexpr (Count) n += kmath::not_positive_finite(v);
       }
       return n;
     }
@@ -93,20 +88,21 @@ struct SpacingFunctor {
         const double vx = (ax - ry) + recess_xface(i, j), vc = (ac - ry) + recess_cv(i, j);
         h_xface(i, j) = vx;
         h_cv(i, j) = vc;
-        if constexpr (Count) n += bad_value(vx) + bad_value(vc);
+        if constexpr (Count)
+          n += kmath::not_positive_finite(vx) + kmath::not_positive_finite(vc);
       }
       double m = 0.0;
       for (int j = 0; j <= ny; ++j) {
         const double v = (ac - q.roll_rad * (face_y(j) - q.half_width_m)) + recess_yface(i, j);
         h_yface(i, j) = v;
-        if constexpr (Count) m += bad_value(v);
+        if constexpr (Count) m += kmath::not_positive_finite(v);
       }
       n += m;
     } else {
       for (int j = 0; j < ny; ++j) {
         const double v = (ax - q.roll_rad * (centre_y(j) - q.half_width_m)) + recess_xface(i, j);
         h_xface(i, j) = v;
-        if constexpr (Count) n += bad_value(v);
+        if constexpr (Count) n += kmath::not_positive_finite(v);
       }
     }
     return n;

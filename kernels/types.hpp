@@ -148,6 +148,12 @@ KOKKOS_INLINE_FUNCTION double floor(double x) { return km::floor(x); }
 KOKKOS_INLINE_FUNCTION bool isfinite(double x) { return km::isfinite(x); }
 /// The largest finite double (DBL_MAX): x <= kFiniteMax is false for NaN and +inf.
 constexpr double kFiniteMax = 1.7976931348623157e308;
+/// 1 where v is not positive and finite (zero, negative, NaN, +-inf), else 0, as a double: a
+/// count of bad entries summed in a double (exact for whole numbers below 2^53) lets GCC
+/// vectorise the loop, where an int count does not.
+KOKKOS_INLINE_FUNCTION double not_positive_finite(double v) {
+  return (v > 0.0 && v <= kFiniteMax) ? 0.0 : 1.0;
+}
 KOKKOS_INLINE_FUNCTION double fmin(double a, double b) { return a < b ? a : b; }
 KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
 }  // namespace kmath
