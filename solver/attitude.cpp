@@ -105,10 +105,14 @@ struct AttitudeSolver::Impl {
   View2D h_cv, h_xf, h_yf, P, P_base, pc;
   LinearSolverFn linear;
   double xg = 0.0, yg = 0.0, L = 0.0, W = 0.0, preload = 0.0;
-  // CML's minimum-spacing points: nodes (nudged), POIs, rail bounding-box centres; and the
-  // same as three arrays (min_spacing reads them two at a time).
-  std::vector<PlanePoint> cml_points;
+  // CML's minimum-spacing points: nodes (nudged), POIs, rail bounding-box centres, as three
+  // arrays (min_spacing reads them two at a time).
   std::vector<double> cml_x, cml_y, cml_recess;
+  void add_cml_point(double x, double y, double recess) {
+    cml_x.push_back(x);
+    cml_y.push_back(y);
+    cml_recess.push_back(recess);
+  }
   // Every point whose spacing the Reynolds solve needs positive (CVs and faces).
   std::vector<PlanePoint> solver_points;
   int solves = 0;
@@ -287,15 +291,16 @@ void AttitudeSolver::setup(const Case& c, const Grid& grid, const OperatingPoint
   const double nudge = 1e-8 * m.L;
   for (int i = 0; i < nx; ++i)
     xs[i] = std::clamp(grid.x.node_m[i], nudge, m.L - nudge);
-  m.cml_points.clear();
-  m.cml_points.reserve(static_cast<size_t>(nx) * ny + c.slider.poi.size() + c.slider.rails.size());
+  m.cml_x.clear(), m.cml_y.clear(), m.cml_recess.clear();
+  const size_t n_cml = static_cast<size_t>(nx) * ny + c.slider.poi.size() + c.slider.rails.size();
+  m.cml_x.reserve(n_cml), m.cml_y.reserve(n_cml), m.cml_recess.reserve(n_cml);
   for (int j = 0; j < ny; ++j) {
     const double y = std::clamp(grid.y.node_m[j], nudge, m.W - nudge);
     shape.recess_row(y, xs.data(), nx, out.data(), nullptr, scratch);
-    for (int i = 0; i < nx; ++i) m.cml_points.push_back({xs[i], y, out[i]});
+    for (int i = 0; i < nx; ++i) m.add_cml_point(xs[i], y, out[i]);
   }
   for (const PointOfInterest& p : c.slider.poi)
-    m.cml_points.push_back({p.x_m, p.y_m, shape.recess(p.x_m, p.y_m)});
+    m.add_cml_point(p.x_m, p.y_m, shape.recess(p.x_m, p.y_m));
   for (const Rail& r : c.slider.rails) {
     if (r.vertices_m.empty()) continue;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -304,13 +309,7 @@ void AttitudeSolver::setup(const Case& c, const Grid& grid, const OperatingPoint
       y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
     }
     const double x = 0.5 * (x0 + x1), y = 0.5 * (y0 + y1);
-    if (x >= 0.0 && x <= m.L && y >= 0.0 && y <= m.W) m.cml_points.push_back({x, y, shape.recess(x, y)});
-  }
-  m.cml_x.clear(), m.cml_y.clear(), m.cml_recess.clear();
-  for (const PlanePoint& p : m.cml_points) {
-    m.cml_x.push_back(p.x);
-    m.cml_y.push_back(p.y);
-    m.cml_recess.push_back(p.recess);
+    if (x >= 0.0 && x <= m.L && y >= 0.0 && y <= m.W) m.add_cml_point(x, y, shape.recess(x, y));
   }
 }
 
@@ -387,12 +386,10 @@ void AttitudeSolver::min_spacing(const Attitude& a, double& s_m, double& x_m, do
   const double* px = m.cml_x.data();
   const double* py = m.cml_y.data();
   const double* pr = m.cml_recess.data();
-  const double hw = 0.5 * m.W;
-  auto spacing = [&](const int k) {
-    return a.fly_height_m + a.pitch_rad * (m.L - px[k]) - a.roll_rad * (py[k] - hw) + pr[k];
-  };
+  auto spacing = [&](const int k) { return plane_spacing(a, m.L, m.W, px[k], py[k]) + pr[k]; };
+  // plane_spacing's operations on two points
   const DoublePair fly = splat(a.fly_height_m), pitch = splat(a.pitch_rad),
-                   roll = splat(a.roll_rad), L = splat(m.L), half_w = splat(hw);
+                   roll = splat(a.roll_rad), L = splat(m.L), half_w = splat(0.5 * m.W);
   const double inf = std::numeric_limits<double>::infinity();
   DoublePair least = splat(inf);
   int k = 0;
