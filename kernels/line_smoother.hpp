@@ -913,11 +913,11 @@ constexpr int kMaxSerialLevels = 12;
 /// (RestrictResidual) to the next, the coarsest level's sweeps, then back up the correction
 /// (ProlongCorrection) and the post-sweeps: the kernels of Multigrid::cycle in the same order,
 /// each node's arithmetic the same (the transfers through NodeRows, as for_nodes runs them on
-/// host backends), so the result is the
-/// same bits, in one launch instead of about five per level (each a fork and join of every
-/// thread). Levels first .. n - 1 of the arrays (level[k] is hierarchy level base + k).
+/// host backends), so the result is the same bits, in one launch instead of about five per
+/// level (each a fork and join of every thread). Entry k of the arrays is the k-th small level
+/// (Multigrid's serial_from_ + k); a launch runs the cycle from entry `first` down to n - 1.
 /// Reduces (max) 0 or, for the first zero pivot, ZebraRelaxSerial's code + k * 2^29 for the
-/// level k where it met it; the cycle then stops.
+/// entry k where it met it; the cycle then stops.
 struct SerialCycle {
   static constexpr long kLevelCode = 2L * kSerialRelaxDirection;
   ZebraRelaxSerial<true> relax[kMaxSerialLevels];
@@ -930,29 +930,23 @@ struct SerialCycle {
   int pre = 1, post = 1, coarsest = 1;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int, long& failure) const {
-    int bad = 0;
     for (int k = first; k + 1 < n; ++k) {
-      relax[k].relax(pre, bad);
-      if (bad > 0) {
-        failure = bad + k * kLevelCode;
-        return;
-      }
+      if (!relaxed(k, pre, failure)) return;
       for (int i = 0; i < rows[k]; ++i) residual[k](i);
       for (int i = 0; i < coarse_rows[k]; ++i) restriction[k](i);
     }
-    relax[n - 1].relax(coarsest, bad);
-    if (bad > 0) {
-      failure = bad + (n - 1) * kLevelCode;
-      return;
-    }
+    if (!relaxed(n - 1, coarsest, failure)) return;
     for (int k = n - 2; k >= first; --k) {
       for (int i = 0; i < rows[k]; ++i) prolong[k](i);
-      relax[k].relax(post, bad);
-      if (bad > 0) {
-        failure = bad + k * kLevelCode;
-        return;
-      }
+      if (!relaxed(k, post, failure)) return;
     }
+  }
+  /// Entry k's `sweeps`; false, with failure set, at a zero pivot.
+  KOKKOS_INLINE_FUNCTION bool relaxed(const int k, const int sweeps, long& failure) const {
+    int bad = 0;
+    relax[k].relax(sweeps, bad);
+    if (bad > 0) failure = bad + k * kLevelCode;
+    return bad <= 0;
   }
 };
 
