@@ -443,7 +443,8 @@ struct ReynoldsStepLimits {
     limits(P(i, j), dP(i, j), m.min_val, m.max_val);
   }
   /// Row i (host backends): two entries per pair where the rows are contiguous.
-  KOKKOS_INLINE_FUNCTION void row(const int i, const int ny, Kokkos::MinMaxScalar<double>& m) const {
+  KOKKOS_INLINE_FUNCTION void row(const int i, const int ny,
+                                  Kokkos::MinMaxScalar<double>& m) const {
     int j = 0;
     if constexpr (std::is_same<View2D::array_layout, Kokkos::LayoutRight>::value) {
       DoublePair mn = splat(m.min_val), mx = splat(m.max_val);
@@ -481,7 +482,8 @@ struct ReynoldsUpdate {
     Pt(i, j) = t;
   }
   /// Row i (host backends): two entries per pair where the rows are contiguous.
-  KOKKOS_INLINE_FUNCTION void row(const int i, const int ny, Kokkos::MinMaxScalar<double>& m) const {
+  KOKKOS_INLINE_FUNCTION void row(const int i, const int ny,
+                                  Kokkos::MinMaxScalar<double>& m) const {
     int j = 0;
     if constexpr (std::is_same<View2D::array_layout, Kokkos::LayoutRight>::value) {
       DoublePair mx = splat(m.max_val), mn = splat(m.min_val);

@@ -643,9 +643,7 @@ SpacingFunctor spacing_functor(const Clearance& c, const Attitude& a) {
   f.ny = c.grid.ny();
   return f;
 }
-}  // namespace
 
-namespace {
 SpacingFunctor spacing_fields_functor(const Clearance& c, const Attitude& a, View2D h_cv,
                                       View2D h_xface, View2D h_yface) {
   const int nx = c.grid.nx(), ny = c.grid.ny();
