@@ -19,7 +19,8 @@
 namespace liftoff {
 
 /// Coefficients per table interval (one 64-byte line), interleaved so that the pressure and
-/// area cubics evaluate as pairs: [p0, a0, p1, a1, p2, a2, p3, a3], value = c0 + t(c1 + t(c2 + t c3)).
+/// area cubics evaluate as pairs: [p0, a0, p1, a1, p2, a2, p3, a3], value c0 + c1 t + c2 t^2 +
+/// c3 t^3 at the fraction t in [0, 1] of the interval.
 constexpr int kContactCoefPerInterval = 8;
 
 /// Small fixed parameters of one run's table; they ride in functors by value.
@@ -31,6 +32,11 @@ struct ContactTableParams {
   int greenwood_williamson = 0;  ///< 1: w = infinity (no plastic branch)
   double w = 0.0;                ///< omega_c / sigma (CEB)
   double plastic_factor = 0.0;   ///< (3/2) sqrt(w) (CEB), 0 for GW
+  /// The reduction's two-cell fast path takes h with |h - pair_mid| < pair_half: strictly inside
+  /// [h_lo, h_hi), and only where both cubics of every interval are positive (else pair_half < 0
+  /// and every cell goes through the general test).
+  double pair_mid = 0.0;
+  double pair_half = -1.0;
 };
 
 /// Standard normal density.
@@ -97,16 +103,30 @@ KOKKOS_INLINE_FUNCTION void contact_asymptote(const ContactTableParams& p, doubl
   }
 }
 
-/// (G_p(h), G_a(h)) from the table, for h_lo <= h < h_hi: both cubics of the interval as pairs.
+/// (G_p, G_a) on table interval k at fraction tau in [0, 1): both cubics of the interval as pairs.
+template <class CoefView>
+KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table_interval(const CoefView& coef, const long k,
+                                                              const double tau_in) {
+  const DoublePair tau = splat(tau_in);
+  const double* c = coef.data() + kContactCoefPerInterval * k;  // 16-byte aligned (set-up checks)
+  // Estrin's split (c0 + c1 t) + t^2 (c2 + c3 t): one multiply more than Horner's rule, half
+  // its dependency chain (the reduction's pair path is bound by that latency)
+  return (load_pair_aligned(c) + tau * load_pair_aligned(c + 2)) +
+         (tau * tau) * (load_pair_aligned(c + 4) + tau * load_pair_aligned(c + 6));
+}
+
+/// (G_p(h), G_a(h)) from the table, for h_lo <= h < h_hi.
 template <class CoefView>
 KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table(const CoefView& coef,
                                                      const ContactTableParams& p, double h) {
   const double x = (h - p.h_lo) * p.inv_dh;
-  int k = static_cast<int>(x);
-  if (k >= p.n_intervals) k = p.n_intervals - 1;
-  const DoublePair tau = splat(x - k);
-  const double* c = coef.data() + kContactCoefPerInterval * k;
-  return load_pair(c) + tau * (load_pair(c + 2) + tau * (load_pair(c + 4) + tau * load_pair(c + 6)));
+  long k;
+  double tau = split_whole(x, k);
+  if (k >= p.n_intervals) {  // h just below h_hi, x rounded up to n_intervals
+    k = p.n_intervals - 1;
+    tau = x - k;
+  }
+  return contact_table_interval(coef, k, tau);
 }
 
 /// The nondimensional contact integrals G_p(h) and G_a(h) at h = d/sigma: table lookup inside
@@ -139,14 +159,19 @@ KOKKOS_INLINE_FUNCTION double contact_pressure_integral(const CoefView& coef,
     return gp;
   }
   const double x = (h - p.h_lo) * p.inv_dh;
-  int k = static_cast<int>(x);
-  if (k >= p.n_intervals) k = p.n_intervals - 1;
-  const double tau = x - k;
-  const int b = kContactCoefPerInterval * k;
-  return coef(b) + tau * (coef(b + 2) + tau * (coef(b + 4) + tau * coef(b + 6)));
+  long k;
+  double tau = split_whole(x, k);
+  if (k >= p.n_intervals) {
+    k = p.n_intervals - 1;
+    tau = x - k;
+  }
+  const long b = kContactCoefPerInterval * k;
+  // the first lane of contact_table_interval, operation for operation
+  return (coef(b) + tau * coef(b + 2)) + (tau * tau) * (coef(b + 4) + tau * coef(b + 6));
 }
 
-/// Scales from the nondimensional integrals to SI: p_c = pressure_scale G_p, A_r/A = area_scale G_a.
+/// Scales from the nondimensional integrals to SI: p_c = pressure_scale G_p, A_r/A = area_scale
+/// G_a.
 struct ContactScales {
   double inv_sigma = 0.0;          ///< 1/m
   double pressure_scale_Pa = 0.0;  ///< eta (4/3) E sqrt(R) sigma^{3/2}
@@ -224,61 +249,120 @@ struct ContactReduceFunctor {
     g.row(i, sum);
   }
 
-  /// Row i. Inside the table (the cells that matter) the loop does the lookup and the sums
-  /// with no other test, above it only the check for NaN and +inf (a table cell's separation
-  /// is finite, one below the table can only be -inf). Cells below the table (deep
-  /// interference, h < h_lo) take a second pass over the row, only where the row has one, so
-  /// that the main loop stays small. The sums pair up: (force, area) and (roll arm, spacing).
+  /// Row i, two cells (j, j + 1) per step, lane 0 summing the even cells and lane 1 the odd ones.
+  /// A pair inside the table (the cells that matter) takes one range test, two lookups and the
+  /// sums as pair operations; a pair above it only the tests for NaN and +inf (a table cell's
+  /// separation is finite, one below the table can only be -inf). Other pairs and an odd last
+  /// cell go cell by cell. Cells below the table (deep interference, h < h_lo) take a second
+  /// pass over the row, only where the row has one, so that the main loop stays small.
   KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
     const int ny = static_cast<int>(spacing_m.extent(1));
-    const double inv_sigma = s.inv_sigma, h_lo = p.h_lo, h_hi = p.h_hi;
-    DoublePair fa_sum = splat(0.0), yd_sum = splat(0.0);  // (sum gp wy, sum ga wy), (fy, fd)
-    long count = 0, bad = 0;
+    const double inv_sigma = s.inv_sigma, h_lo = p.h_lo, h_hi = p.h_hi, inv_dh = p.inv_dh;
+    const DoublePair zero = splat(0.0);
+    // (sum gp wy, sum ga wy, sum fw (y_g - y), sum fw d, cells) per lane, fw = gp wy
+    DoublePair f_sum = zero, a_sum = zero, y_sum = zero, d_sum = zero, n_sum = zero;
+    long bad = 0;
     bool deep = false;
-    // the sums of a cell of integrals g = (G_p, G_a) and separation d
-    auto add = [&](const int j, const DoublePair g, const double d) {
-      const double gp = g.first();
-      if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
-      if (gp > 0.0) {
-        const double wy = width_y_m(j);
-        const double fw = gp * wy;  // force per unit x-width / pressure scale
-        fa_sum = fa_sum + g * splat(wy);
-        yd_sum = yd_sum + splat(fw) * pair_of(y_g_m - centre_y_m(j), d);
-        ++count;
-      }
+    // adds two cells' integrals lane by lane; a lane with gp <= 0 adds nothing
+    auto add = [&](const DoublePair gp, const DoublePair ga, const DoublePair d,
+                   const DoublePair wy, const DoublePair cy) {
+      const DoublePair on = select_greater(gp, zero, splat(1.0), zero);
+      const DoublePair fw = select_greater(gp, zero, gp, zero) * wy;
+      f_sum = f_sum + fw;
+      a_sum = a_sum + select_greater(gp, zero, ga, zero) * wy;
+      y_sum = y_sum + fw * (splat(y_g_m) - cy);
+      d_sum = d_sum + fw * d;
+      n_sum = n_sum + on;
     };
-    for (int j = 0; j < ny; ++j) {
-      const double d = spacing_m(i, j);
+    // one cell by the general tests: its integrals inside the table, zero elsewhere
+    auto cell = [&](const int j, const double d) {
       const double h = d * inv_sigma;
-      if (!(h < h_hi)) {  // above the table (or NaN): no contact
+      if (!(h < h_hi)) {                       // above the table (or NaN): no contact
         if (!(d <= kmath::kFiniteMax)) ++bad;  // NaN or +inf
         if (WritePressure) pressure_Pa(i, j) = 0.0;
-      } else if (h < h_lo) {  // below the table: the second pass
+        return zero;
+      }
+      if (h < h_lo) {                           // below the table: the second pass
         if (!(d >= -kmath::kFiniteMax)) ++bad;  // -inf
         deep = true;
+        return zero;
+      }
+      const DoublePair g = contact_table(coef, p, h);
+      if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * g.first();
+      return g;
+    };
+    long count = 0;  // cells counted by the pair path (the general one counts in n_sum)
+    const DoublePair v_inv_sigma = splat(inv_sigma), v_h_lo = splat(h_lo), v_h_hi = splat(h_hi),
+                     v_inv_dh = splat(inv_dh), v_y_g = splat(y_g_m),
+                     v_finite = splat(kmath::kFiniteMax), v_mid = splat(p.pair_mid),
+                     v_half = splat(p.pair_half);
+    const double* const wy_row = width_y_m.data();
+    const double* const cy_row = centre_y_m.data();
+    int j = 0;
+    for (; j + 1 < ny; j += 2) {
+      const DoublePair d = spacing_pair(i, j);
+      const DoublePair h = d * v_inv_sigma;
+      if (both_less(pair_fabs(h - v_mid), v_half)) {
+        // both inside the table, where its cubics are positive: both cells are in contact
+        long k0, k1;
+        const DoublePair tau = split_whole((h - v_h_lo) * v_inv_dh, k0, k1);
+        const DoublePair g0 = contact_table_interval(coef, k0, tau.first());
+        const DoublePair g1 = contact_table_interval(coef, k1, tau.second());
+        const DoublePair gp = first_lanes(g0, g1);
+        if (WritePressure) {
+          pressure_Pa(i, j) = s.pressure_scale_Pa * gp.first();
+          pressure_Pa(i, j + 1) = s.pressure_scale_Pa * gp.second();
+        }
+        const DoublePair wy = load_pair(wy_row + j);
+        const DoublePair fw = gp * wy;
+        f_sum = f_sum + fw;
+        a_sum = a_sum + second_lanes(g0, g1) * wy;
+        y_sum = y_sum + fw * (v_y_g - load_pair(cy_row + j));
+        d_sum = d_sum + fw * d;
+        count += 2;
+      } else if (both_less_equal(v_h_hi, h) && both_less_equal(d, v_finite)) {
+        if (WritePressure) pressure_Pa(i, j) = pressure_Pa(i, j + 1) = 0.0;
       } else {
-        add(j, contact_table(coef, p, h), d);
+        // (the spacings are read again: d need not stay live across the pair path)
+        const DoublePair g0 = cell(j, spacing_m(i, j)), g1 = cell(j + 1, spacing_m(i, j + 1));
+        add(first_lanes(g0, g1), second_lanes(g0, g1), spacing_pair(i, j), load_pair(wy_row + j),
+            load_pair(cy_row + j));
       }
     }
+    if (j < ny) {  // odd last cell, in lane 0
+      const double d = spacing_m(i, j);
+      const DoublePair g = cell(j, d);
+      add(pair_of(g.first(), 0.0), pair_of(g.second(), 0.0), pair_of(d, 0.0),
+          pair_of(width_y_m(j), 0.0), pair_of(centre_y_m(j), 0.0));
+    }
     if (deep) {
-      for (int j = 0; j < ny; ++j) {
+      for (j = 0; j < ny; ++j) {
         const double d = spacing_m(i, j);
         const double h = d * inv_sigma;
         if (!(h < h_lo)) continue;
         double gp, ga;
         contact_asymptote(p, h, gp, ga);
-        add(j, pair_of(gp, ga), d);
+        if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
+        add(pair_of(gp, 0.0), pair_of(ga, 0.0), pair_of(d, 0.0), pair_of(width_y_m(j), 0.0),
+            pair_of(centre_y_m(j), 0.0));
       }
     }
-    const double f_sum = fa_sum.first(), a_sum = fa_sum.second();
+    const double f_row = f_sum.first() + f_sum.second();
     const double sx = s.pressure_scale_Pa * width_x_m(i);
-    sum.force_N += sx * f_sum;
-    sum.pitch_moment_Nm += sx * f_sum * (x_g_m - centre_x_m(i));
-    sum.roll_moment_Nm += sx * yd_sum.first();
-    sum.force_spacing_Nm += sx * yd_sum.second();
-    sum.real_area_m2 += s.area_scale * width_x_m(i) * a_sum;
-    sum.cells_in_contact += count;
+    sum.force_N += sx * f_row;
+    sum.pitch_moment_Nm += sx * f_row * (x_g_m - centre_x_m(i));
+    sum.roll_moment_Nm += sx * (y_sum.first() + y_sum.second());
+    sum.force_spacing_Nm += sx * (d_sum.first() + d_sum.second());
+    sum.real_area_m2 += s.area_scale * width_x_m(i) * (a_sum.first() + a_sum.second());
+    sum.cells_in_contact += count + static_cast<long>(n_sum.first() + n_sum.second());
     sum.bad_cells += bad;
+  }
+  /// Cells (i, j) and (i, j + 1): one load where j runs along memory (LayoutRight).
+  KOKKOS_FORCEINLINE_FUNCTION DoublePair spacing_pair(const int i, const int j) const {
+    if constexpr (std::is_same<typename ConstView2D::array_layout, Kokkos::LayoutRight>::value)
+      return load_pair(&spacing_m(i, j));
+    else
+      return pair_of(spacing_m(i, j), spacing_m(i, j + 1));
   }
   KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v = value_type(); }
   KOKKOS_INLINE_FUNCTION void join(value_type& a, const value_type& b) const { add(a, b); }

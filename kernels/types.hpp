@@ -158,6 +158,13 @@ KOKKOS_INLINE_FUNCTION double fmin(double a, double b) { return a < b ? a : b; }
 KOKKOS_INLINE_FUNCTION double fmax(double a, double b) { return a > b ? a : b; }
 }  // namespace kmath
 
+/// The IEEE-754 bits of x (a bit cast: memcpy is valid in host and device code).
+KOKKOS_INLINE_FUNCTION std::uint64_t double_bits(double x) {
+  std::uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return u;
+}
+
 /// Two doubles operated on together, lane by lane (the pressure and area cubics of the contact
 /// table, two faces of the face-flux kernel, two columns of the air-force rows): one SSE2
 /// instruction per operation through GCC/Clang's vector extension on host compilers, a plain
@@ -196,6 +203,17 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair load_pair(const double* p) {
 #ifdef LIFTOFF_VECTOR_PAIR
   DoublePair r;
   __builtin_memcpy(&r.v, p, sizeof(r.v));
+  return r;
+#else
+  return pair_of(p[0], p[1]);
+#endif
+}
+/// (p[0], p[1]) from a 16-byte aligned address (the caller guarantees it): lets the compiler
+/// fold the load into the arithmetic that uses it.
+KOKKOS_FORCEINLINE_FUNCTION DoublePair load_pair_aligned(const double* p) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  DoublePair r;
+  r.v = *static_cast<const DoublePair::Vec*>(__builtin_assume_aligned(p, 16));
   return r;
 #else
   return pair_of(p[0], p[1]);
@@ -258,6 +276,70 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair select_greater(const DoublePair& a, const
   return pair_of(a.v[0] > b.v[0] ? x.v[0] : y.v[0], a.v[1] > b.v[1] ? x.v[1] : y.v[1]);
 #endif
 }
+#ifdef LIFTOFF_VECTOR_PAIR
+namespace detail {
+typedef long long PairMask __attribute__((vector_size(16)));
+/// True where both lanes of a compare's mask are set: SSE2's movmskpd, else two lane tests.
+KOKKOS_FORCEINLINE_FUNCTION bool both_set(const PairMask m) {
+#ifdef __SSE2__
+  return __builtin_ia32_movmskpd(reinterpret_cast<DoublePair::Vec>(m)) == 3;
+#else
+  return (m[0] & m[1]) != 0;
+#endif
+}
+}  // namespace detail
+#endif
+/// True where a < b in both lanes (false where a lane is NaN).
+KOKKOS_FORCEINLINE_FUNCTION bool both_less(const DoublePair& a, const DoublePair& b) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  return detail::both_set(a.v < b.v);
+#else
+  return a.v[0] < b.v[0] && a.v[1] < b.v[1];
+#endif
+}
+/// True where a <= b in both lanes (false where a lane is NaN).
+KOKKOS_FORCEINLINE_FUNCTION bool both_less_equal(const DoublePair& a, const DoublePair& b) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  return detail::both_set(a.v <= b.v);
+#else
+  return a.v[0] <= b.v[0] && a.v[1] <= b.v[1];
+#endif
+}
+/// Splits 0 <= x < 2^31 into a whole number k and a fraction tau = x - k in [0, 1]: floor(x)
+/// and x - floor(x), except that where x is a whole number k may be x - 1 with tau = 1. It
+/// rounds x - 1/2 to the nearest integer by adding and subtracting 1.5 * 2^52 (x - 1/2 and
+/// x - k are exact), plain IEEE arithmetic and a bit cast, so every backend gets the same bits;
+/// on the host the pair version does both lanes with packed adds, a shorter dependency chain
+/// than two float-to-integer conversions and back.
+constexpr double kWholeMagic = 6755399441055744.0;  // 1.5 * 2^52: its ulp is 1
+KOKKOS_FORCEINLINE_FUNCTION double split_whole(const double x, long& k) {
+  const double t = (x - 0.5) + kWholeMagic;
+  k = static_cast<long>(static_cast<std::uint32_t>(double_bits(t)));  // 1.5 * 2^52 + k
+  return x - (t - kWholeMagic);
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole(const DoublePair& x, long& k0, long& k1) {
+#ifdef LIFTOFF_VECTOR_PAIR
+  typedef long long Bits __attribute__((vector_size(16)));
+  const DoublePair::Vec magic = {kWholeMagic, kWholeMagic};
+  const DoublePair::Vec t = (x.v - 0.5) + magic;
+  const Bits bits = reinterpret_cast<Bits>(t);
+  k0 = static_cast<long>(static_cast<std::uint32_t>(bits[0]));
+  k1 = static_cast<long>(static_cast<std::uint32_t>(bits[1]));
+  DoublePair tau;
+  tau.v = x.v - (t - magic);
+  return tau;
+#else
+  const double tau0 = split_whole(x.v[0], k0);
+  return pair_of(tau0, split_whole(x.v[1], k1));
+#endif
+}
+/// (a.first, b.first) and (a.second, b.second): the 2 x 2 transpose of two pairs.
+KOKKOS_FORCEINLINE_FUNCTION DoublePair first_lanes(const DoublePair& a, const DoublePair& b) {
+  return pair_of(a.first(), b.first());
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair second_lanes(const DoublePair& a, const DoublePair& b) {
+  return pair_of(a.second(), b.second());
+}
 /// Lane by lane |a| (the sign bit cleared, as fabs).
 KOKKOS_FORCEINLINE_FUNCTION DoublePair pair_fabs(const DoublePair& a) {
 #ifdef LIFTOFF_VECTOR_PAIR
@@ -301,13 +383,6 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair lane_fabs(const DoublePair& a) { return p
 KOKKOS_FORCEINLINE_FUNCTION double lane_fmax(double a, double b) { return kmath::fmax(a, b); }
 KOKKOS_FORCEINLINE_FUNCTION DoublePair lane_fmax(const DoublePair& a, const DoublePair& b) {
   return pair_fmax(a, b);
-}
-
-/// The IEEE-754 bits of x (a bit cast: memcpy is valid in host and device code).
-KOKKOS_INLINE_FUNCTION std::uint64_t double_bits(double x) {
-  std::uint64_t u;
-  memcpy(&u, &x, sizeof u);
-  return u;
 }
 
 /// RAII profiling region (Kokkos 3.4 has no ScopedRegion).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -261,11 +262,43 @@ void AsperityContact::build_table() {
                                       " not reached (error " + num(err) + ")");
     dh *= std::min(0.9, std::pow(0.7 * accuracy_ / err, 0.25));
   }
+  // The reduction's pair path (kernels/contact.hpp) counts every cell inside the table as in
+  // contact and adds it without the gp > 0 test: allowed only where both cubics are positive on
+  // every interval (their minimum over [0, 1] is at an end or at a root of the derivative).
+  bool positive = true;
+  for (int k = 0; k < p_.n_intervals && positive; ++k)
+    for (int m = 0; m < 2; ++m) {
+      const double* c = &coef[static_cast<size_t>(kContactCoefPerInterval) * k + m];
+      auto value = [c](double t) { return c[0] + t * (c[2] + t * (c[4] + t * c[6])); };
+      double lowest = std::min(value(0.0), value(1.0));
+      // c[2] + 2 c[4] t + 3 c[6] t^2 = 0
+      const double qa = 3.0 * c[6], qb = 2.0 * c[4], qc = c[2];
+      if (qa != 0.0) {
+        const double disc = qb * qb - 4.0 * qa * qc;
+        if (disc >= 0.0)
+          for (double r :
+               {(-qb + std::sqrt(disc)) / (2.0 * qa), (-qb - std::sqrt(disc)) / (2.0 * qa)})
+            if (r > 0.0 && r < 1.0) lowest = std::min(lowest, value(r));
+      } else if (qb != 0.0) {
+        const double r = -qc / qb;
+        if (r > 0.0 && r < 1.0) lowest = std::min(lowest, value(r));
+      }
+      // positive by more than the rounding of the kernel's cubic
+      const double scale = std::fabs(c[0]) + std::fabs(c[2]) + std::fabs(c[4]) + std::fabs(c[6]);
+      if (!(lowest > 1e-12 * scale)) positive = false;
+    }
+  // |h - mid| < half keeps 1e-9 of the range away from both ends: rounding cannot reach them
+  p_.pair_mid = 0.5 * (p_.h_lo + p_.h_hi);
+  p_.pair_half = positive ? 0.5 * (p_.h_hi - p_.h_lo) * (1.0 - 1e-9) : -1.0;
   Kokkos::View<double*, MemSpace> dev("liftoff::Contact::table", coef.size());
   coef_host_ = HostView1D("liftoff::Contact::table_host", coef.size());
   for (size_t i = 0; i < coef.size(); ++i) coef_host_(i) = coef[i];
   Kokkos::deep_copy(dev, coef_host_);
   coef_ = dev;
+  // contact_table_interval loads coefficient pairs as aligned 16-byte vectors
+  LIFTOFF_REQUIRE(reinterpret_cast<std::uintptr_t>(coef_.data()) % 16 == 0 &&
+                      reinterpret_cast<std::uintptr_t>(coef_host_.data()) % 16 == 0,
+                  "contact table: storage is not 16-byte aligned");
 }
 
 void AsperityContact::integrals_host(double h, double& gp, double& ga) const {

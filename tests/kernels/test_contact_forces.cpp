@@ -156,57 +156,69 @@ void friction_moments() {
   const ContactForces f30 = eval(m, s, x, y, 0.5 * L, 0.5 * W, hcg, pi / 6.0, mu);
   EXPECT_NEAR(std::hypot(f30.friction_pitch_moment_Nm, f30.friction_roll_moment_Nm), mu * F * arm,
               1e-12 * mu * F * arm);
-  EXPECT_NEAR(f30.friction_roll_moment_Nm / -f30.friction_pitch_moment_Nm, std::tan(pi / 6.0), 1e-12);
+  EXPECT_NEAR(f30.friction_roll_moment_Nm / -f30.friction_pitch_moment_Nm, std::tan(pi / 6.0),
+              1e-12);
   // the arm follows the local separation: interference shortens it
   const double dn = -2.0 * c.sigma_m;
   const View2D sn = make_spacing(x, y, [dn](double, double) { return dn; });
   const ContactForces fn = eval(m, sn, x, y, 0.5 * L, 0.5 * W, hcg, 0.0, mu);
-  EXPECT_NEAR(fn.friction_pitch_moment_Nm, -mu * fn.force_N * (hcg + dn), 1e-12 * mu * fn.force_N * hcg);
+  EXPECT_NEAR(fn.friction_pitch_moment_Nm, -mu * fn.force_N * (hcg + dn),
+              1e-12 * mu * fn.force_N * hcg);
 }
 
 // Rows that mix every branch of the row loop: deep interference below the table (h < h_lo,
-// the second pass), table cells and cells above the table. The sums equal those of the
+// the second pass), pairs of table cells (the pair path), pairs straddling a table end (cell
+// by cell), cells above the table, and an odd last cell. The sums equal those of the
 // per-point pressure and area (AsperityContact::pressure_Pa, area_fraction) in any order to
 // 1e-13, the pressure output equals them cell by cell, and a row with -inf is reported.
 void mixed_rows_with_deep_interference() {
-  for (double w : {1.0, -1.0}) {
-    const Contact c = w > 0 ? ref::ceb_case(w) : ref::gw_case();
-    const AsperityContact m(c);
-    const double sig = c.sigma_m, lo = m.table_params().h_lo, hi = m.table_params().h_hi;
-    const Axis x = make_axis(7, L), y = make_axis(61, W);
-    // along y: from 2 sigma below h_lo (deep) to 2 sigma above h_hi (no contact); x shifts it
-    auto dfun = [&](double xx, double yy) {
-      return sig * ((lo - 2.0) + (hi - lo + 4.0) * yy / W + 0.3 * xx / L);
-    };
-    const View2D s = make_spacing(x, y, dfun);
-    View2D p("p", 7, 61);
-    const double xg = 0.4 * L, yg = 0.6 * W, hcg = 2e-4, mu = 0.25;
-    const ContactForces f = eval(m, s, x, y, xg, yg, hcg, 0.0, mu, p);
-    double F = 0, Mx = 0, My = 0, A = 0, Fd = 0;
-    int cells = 0, deep = 0;
-    auto hp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p);
-    for (int i = 0; i < 7; ++i)
-      for (int j = 0; j < 61; ++j) {
-        const double d = dfun(x.c[i], y.c[j]);
-        const double pc = m.pressure_Pa(d), dA = x.w[i] * y.w[j];
-        EXPECT_EQ(hp(i, j), pc) << i << " " << j;
-        F += pc * dA;
-        Mx += pc * dA * (xg - x.c[i]);
-        My += pc * dA * (yg - y.c[j]);
-        Fd += pc * dA * d;
-        A += m.area_fraction(d) * dA;
-        cells += pc > 0.0;
-        deep += d / sig < lo;
-      }
-    ASSERT_GT(deep, 7);
-    ASSERT_LT(cells, 7 * 61);
-    EXPECT_EQ(f.cells_in_contact, cells);
-    EXPECT_NEAR(f.force_N, F, 1e-13 * F);
-    EXPECT_NEAR(f.pitch_moment_Nm, Mx, 1e-13 * F * L);
-    EXPECT_NEAR(f.roll_moment_Nm, My, 1e-13 * F * W);
-    EXPECT_NEAR(f.real_area_m2, A, 1e-13 * A);
-    EXPECT_NEAR(f.friction_pitch_moment_Nm, -mu * (hcg * F + Fd), 1e-12 * mu * F * hcg);
-  }
+  for (double w : {0.1, 1.0, 10.0, 1e6, -1.0})
+    for (int ny : {61, 64}) {
+      const Contact c = w > 0 ? ref::ceb_case(w) : ref::gw_case();
+      const AsperityContact m(c);
+      // the table's cubics are positive on every interval, so the pair path is on
+      ASSERT_GT(m.table_params().pair_half, 0.0) << w;
+      const double sig = c.sigma_m, lo = m.table_params().h_lo, hi = m.table_params().h_hi;
+      const Axis x = make_axis(7, L), y = make_axis(ny, W);
+      // along y: from 2 sigma below h_lo (deep) to 2 sigma above h_hi (no contact); x shifts it
+      auto dfun = [&](double xx, double yy) {
+        return sig * ((lo - 2.0) + (hi - lo + 4.0) * yy / W + 0.3 * xx / L);
+      };
+      const View2D s = make_spacing(x, y, dfun);
+      View2D p("p", 7, ny);
+      const double xg = 0.4 * L, yg = 0.6 * W, hcg = 2e-4, mu = 0.25;
+      const ContactForces f = eval(m, s, x, y, xg, yg, hcg, 0.0, mu, p);
+      double F = 0, Mx = 0, My = 0, A = 0, Fd = 0;
+      int cells = 0, deep = 0;
+      auto hp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p);
+      for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < ny; ++j) {
+          const double d = dfun(x.c[i], y.c[j]);
+          const double pc = m.pressure_Pa(d), dA = x.w[i] * y.w[j];
+          EXPECT_EQ(hp(i, j), pc) << i << " " << j;
+          F += pc * dA;
+          Mx += pc * dA * (xg - x.c[i]);
+          My += pc * dA * (yg - y.c[j]);
+          Fd += pc * dA * d;
+          A += m.area_fraction(d) * dA;
+          cells += pc > 0.0;
+          deep += d / sig < lo;
+        }
+      ASSERT_GT(deep, 7);
+      ASSERT_LT(cells, 7 * ny);
+      EXPECT_EQ(f.cells_in_contact, cells);
+      EXPECT_NEAR(f.force_N, F, 1e-13 * F);
+      EXPECT_NEAR(f.pitch_moment_Nm, Mx, 1e-13 * F * L);
+      EXPECT_NEAR(f.roll_moment_Nm, My, 1e-13 * F * W);
+      EXPECT_NEAR(f.real_area_m2, A, 1e-13 * A);
+      EXPECT_NEAR(f.friction_pitch_moment_Nm, -mu * (hcg * F + Fd), 1e-12 * mu * F * hcg);
+      // without the pressure output (the other instantiation of the reduction): the same sums
+      const ContactForces g = eval(m, s, x, y, xg, yg, hcg, 0.0, mu);
+      EXPECT_EQ(g.cells_in_contact, cells);
+      EXPECT_NEAR(g.force_N, f.force_N, 1e-15 * F);
+      EXPECT_NEAR(g.roll_moment_Nm, f.roll_moment_Nm, 1e-15 * F * W);
+      EXPECT_NEAR(g.real_area_m2, f.real_area_m2, 1e-15 * A);
+    }
   // a separation of -inf (deep branch) is reported like NaN
   const Contact c = ref::ceb_case(1.0);
   const AsperityContact m(c);
