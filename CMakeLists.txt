@@ -15,6 +15,8 @@ set(LIFTOFF_ENABLE_RENDER AUTO CACHE STRING "OSMesa renderer: AUTO, ON (required
 set(LIFTOFF_ENABLE_MPI AUTO CACHE STRING "MPI sweeps: AUTO, ON (required) or OFF")
 option(LIFTOFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LIFTOFF_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(LIFTOFF_HOST_ARCH native CACHE STRING
+    "Host instruction set, as -march=<value> (native: the build machine's; empty: the compiler's default target)")
 set(LIFTOFF_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Read-only shared material (CML sample inputs); tests that need it skip when absent")
 
@@ -39,6 +41,36 @@ endif()
 # loops. Not for nvcc_wrapper (device builds keep nvcc's defaults).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
   add_compile_options(-fno-math-errno -fno-trapping-math)
+endif()
+
+# Host instruction set. By default the code is compiled for the build machine's CPU
+# (-march=native): where it has AVX the contact reduction takes four cells per step instead of
+# two (kernels/types.hpp, DoubleQuad), and the compiler may use wider vectors elsewhere.
+# -ffp-contract=off keeps the results the same bits on every target: no fused multiply-add
+# unless the code asks for one. -DLIFTOFF_HOST_ARCH= (empty) builds for the compiler's default
+# target (a binary for any x86-64); any other value is passed as -march=<value>.
+set(LIFTOFF_HOST_ARCH_SUMMARY "compiler default")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+  add_compile_options(-ffp-contract=off)
+  if(NOT LIFTOFF_HOST_ARCH STREQUAL "")
+    include(CheckCXXCompilerFlag)
+    string(MAKE_C_IDENTIFIER "LIFTOFF_MARCH_${LIFTOFF_HOST_ARCH}" _march_ok)
+    check_cxx_compiler_flag("-march=${LIFTOFF_HOST_ARCH}" ${_march_ok})
+    if(NOT ${_march_ok})
+      message(FATAL_ERROR "LIFTOFF_HOST_ARCH=${LIFTOFF_HOST_ARCH}: the compiler rejects "
+                          "-march=${LIFTOFF_HOST_ARCH} (set -DLIFTOFF_HOST_ARCH= for its default target)")
+    endif()
+    add_compile_options(-march=${LIFTOFF_HOST_ARCH})
+    set(LIFTOFF_HOST_ARCH_SUMMARY "-march=${LIFTOFF_HOST_ARCH}")
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12 warns inside its own AVX-512 intrinsics as Eigen's 512-bit kernels use them (an
+      # "uninitialised" undefined vector, a masked tail load "outside" a small fixed-size
+      # matrix): false positives in system headers, in these files only
+      set_source_files_properties(solver/attitude.cpp solver/direct_solver.cpp solver/takeoff.cpp
+                                  solver/suspension.cpp PROPERTIES COMPILE_OPTIONS
+                                  "-Wno-maybe-uninitialized;-Wno-array-bounds")
+    endif()
+  endif()
 endif()
 
 # ---------------------------------------------------------------- library
@@ -112,6 +144,7 @@ endif()
 message(STATUS "")
 message(STATUS "liftoff ${PROJECT_VERSION} configuration")
 message(STATUS "  Kokkos        : ${LIFTOFF_KOKKOS_SUMMARY}")
+message(STATUS "  host arch     : ${LIFTOFF_HOST_ARCH_SUMMARY}")
 message(STATUS "  render (OSMesa): ${LIFTOFF_HAVE_RENDER}")
 message(STATUS "  MPI           : ${LIFTOFF_HAVE_MPI}")
 message(STATUS "  tests / perf  : ${LIFTOFF_ENABLE_TESTS} / ${LIFTOFF_ENABLE_PERF}")

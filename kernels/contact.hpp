@@ -115,6 +115,37 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table_interval(const CoefView& co
          (tau * tau) * (load_pair_aligned(c + 4) + tau * load_pair_aligned(c + 6));
 }
 
+/// G_p and G_a of two or four cells at once, on table intervals k[l] at fractions tau: each lane
+/// does contact_table_interval's operations for its cell, so the bits are the same.
+template <class CoefView>
+KOKKOS_FORCEINLINE_FUNCTION void contact_table_lanes(const CoefView& coef, const long* k,
+                                                     const DoublePair tau, DoublePair& gp,
+                                                     DoublePair& ga) {
+  const DoublePair g0 = contact_table_interval(coef, k[0], tau.first());
+  const DoublePair g1 = contact_table_interval(coef, k[1], tau.second());
+  gp = first_lanes(g0, g1);
+  ga = second_lanes(g0, g1);
+}
+/// Four cells A, B, C, D: (pA, aA, pC, aC) evaluated from coefficient pairs joined from the
+/// intervals of A and C, (pB, aB, pD, aD) from those of B and D, then one interleave each way
+/// gives (pA, pB, pC, pD) and (aA, aB, aC, aD): eight loads, eight joins and four shuffles
+/// besides the arithmetic, where a 4 x 8 transpose of the coefficients would take sixteen.
+template <class CoefView>
+KOKKOS_FORCEINLINE_FUNCTION void contact_table_lanes(const CoefView& coef, const long* k,
+                                                     const DoubleQuad tau, DoubleQuad& gp,
+                                                     DoubleQuad& ga) {
+  const double* const c = coef.data();  // 16-byte aligned (set-up checks)
+  const double *ca = c + kContactCoefPerInterval * k[0], *cb = c + kContactCoefPerInterval * k[1],
+               *cc = c + kContactCoefPerInterval * k[2], *cd = c + kContactCoefPerInterval * k[3];
+  auto cubic = [](const double* lo, const double* hi, const DoubleQuad t) {
+    return (join_pairs_aligned(lo, hi) + t * join_pairs_aligned(lo + 2, hi + 2)) +
+           (t * t) * (join_pairs_aligned(lo + 4, hi + 4) + t * join_pairs_aligned(lo + 6, hi + 6));
+  };
+  const DoubleQuad ac = cubic(ca, cc, duplicate_even(tau)), bd = cubic(cb, cd, duplicate_odd(tau));
+  gp = interleave_even(ac, bd);
+  ga = interleave_odd(ac, bd);
+}
+
 /// (G_p(h), G_a(h)) from the table, for h_lo <= h < h_hi.
 template <class CoefView>
 KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table(const CoefView& coef,
@@ -226,12 +257,18 @@ struct ContactSums {
   long bad_cells = 0;            ///< cells whose spacing is not finite
 };
 
+/// The lane type of ContactReduceFunctor's row loop: four cells per step where the host
+/// compiler targets 256-bit vectors, else two.
+using ContactRowLanes = std::conditional<kWideHostVectors, DoubleQuad, DoublePair>::type;
+
 /// Force, moments and area of the contact pressure over a field of control volumes.
-/// With WritePressure the per-cell pressure (Pa) is stored as well (snapshots).
+/// With WritePressure the per-cell pressure (Pa) is stored as well (snapshots). Lanes (DoublePair
+/// or DoubleQuad) is the number of cells per step of the row loop; both give the same pressure
+/// bits and the same sums up to their order.
 /// One work item per grid line i (RangePolicy over nx): the loop over j runs along contiguous
 /// memory for LayoutRight and across consecutive threads for LayoutLeft, and the row's
 /// x-geometry is loaded once; partial sums stay in registers until the end of the row.
-template <bool WritePressure>
+template <bool WritePressure, class Lanes = ContactRowLanes>
 struct ContactReduceFunctor {
   using value_type = ContactSums;
   ConstView2D spacing_m;
@@ -249,91 +286,103 @@ struct ContactReduceFunctor {
     g.row(i, sum);
   }
 
-  /// Row i, two cells (j, j + 1) per step, lane 0 summing the even cells and lane 1 the odd ones.
-  /// A pair inside the table (the cells that matter) takes one range test, two lookups and the
-  /// sums as pair operations; a pair above it only the tests for NaN and +inf (a table cell's
-  /// separation is finite, one below the table can only be -inf). Other pairs and an odd last
-  /// cell go cell by cell. Cells below the table (deep interference, h < h_lo) take a second
-  /// pass over the row, only where the row has one, so that the main loop stays small.
+  /// Row i, W = 2 or 4 cells (j .. j + W - 1) per step, lane l summing the cells j = l mod W.
+  /// A step inside the table (the cells that matter) takes one range test, W lookups and the
+  /// sums as lane operations; a step above it only the tests for NaN and +inf (a table cell's
+  /// separation is finite, one below the table can only be -inf). Other steps and the last
+  /// ny mod W cells go cell by cell. Cells below the table (deep interference, h < h_lo) take a
+  /// second pass over the row, only where the row has one, so that the main loop stays small.
   KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
+    typedef Lanes V;
+    constexpr int W = LaneCount<V>::value;
     const int ny = static_cast<int>(spacing_m.extent(1));
-    const double inv_sigma = s.inv_sigma, h_lo = p.h_lo, h_hi = p.h_hi, inv_dh = p.inv_dh;
-    const DoublePair zero = splat(0.0);
+    const double inv_sigma = s.inv_sigma, h_lo = p.h_lo, h_hi = p.h_hi;
+    const V zero = lanes_of<V>(0.0);
     // (sum gp wy, sum ga wy, sum fw (y_g - y), sum fw d, cells) per lane, fw = gp wy
-    DoublePair f_sum = zero, a_sum = zero, y_sum = zero, d_sum = zero, n_sum = zero;
+    V f_sum = zero, a_sum = zero, y_sum = zero, d_sum = zero, n_sum = zero;
     long bad = 0;
     bool deep = false;
-    // adds two cells' integrals lane by lane; a lane with gp <= 0 adds nothing
-    auto add = [&](const DoublePair gp, const DoublePair ga, const DoublePair d,
-                   const DoublePair wy, const DoublePair cy) {
-      const DoublePair on = select_greater(gp, zero, splat(1.0), zero);
-      const DoublePair fw = select_greater(gp, zero, gp, zero) * wy;
+    // adds W cells' integrals lane by lane; a lane with gp <= 0 adds nothing
+    auto add = [&](const V gp, const V ga, const V d, const V wy, const V cy) {
+      const V on = select_greater(gp, zero, lanes_of<V>(1.0), zero);
+      const V fw = select_greater(gp, zero, gp, zero) * wy;
       f_sum = f_sum + fw;
       a_sum = a_sum + select_greater(gp, zero, ga, zero) * wy;
-      y_sum = y_sum + fw * (splat(y_g_m) - cy);
+      y_sum = y_sum + fw * (lanes_of<V>(y_g_m) - cy);
       d_sum = d_sum + fw * d;
       n_sum = n_sum + on;
     };
+    // adds one cell's integrals in lane 0
+    auto add_one = [&](const double gp, const double ga, const double d, const int j) {
+      double l[5][W] = {};
+      l[0][0] = gp;
+      l[1][0] = ga;
+      l[2][0] = d;
+      l[3][0] = width_y_m(j);
+      l[4][0] = centre_y_m(j);
+      add(load_lanes<V>(l[0]), load_lanes<V>(l[1]), load_lanes<V>(l[2]), load_lanes<V>(l[3]),
+          load_lanes<V>(l[4]));
+    };
     // one cell by the general tests: its integrals inside the table, zero elsewhere
-    auto cell = [&](const int j, const double d) {
+    auto cell = [&](const int j, const double d, double& gp, double& ga) {
+      gp = ga = 0.0;
       const double h = d * inv_sigma;
       if (!(h < h_hi)) {                       // above the table (or NaN): no contact
         if (!(d <= kmath::kFiniteMax)) ++bad;  // NaN or +inf
         if (WritePressure) pressure_Pa(i, j) = 0.0;
-        return zero;
+        return;
       }
       if (h < h_lo) {                           // below the table: the second pass
         if (!(d >= -kmath::kFiniteMax)) ++bad;  // -inf
         deep = true;
-        return zero;
+        return;
       }
       const DoublePair g = contact_table(coef, p, h);
       if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * g.first();
-      return g;
+      gp = g.first();
+      ga = g.second();
     };
-    long count = 0;  // cells counted by the pair path (the general one counts in n_sum)
-    const DoublePair v_inv_sigma = splat(inv_sigma), v_h_lo = splat(h_lo), v_h_hi = splat(h_hi),
-                     v_inv_dh = splat(inv_dh), v_y_g = splat(y_g_m),
-                     v_finite = splat(kmath::kFiniteMax), v_mid = splat(p.pair_mid),
-                     v_half = splat(p.pair_half);
+    const V v_inv_sigma = lanes_of<V>(inv_sigma), v_h_lo = lanes_of<V>(h_lo),
+            v_h_hi = lanes_of<V>(h_hi), v_inv_dh = lanes_of<V>(p.inv_dh),
+            v_y_g = lanes_of<V>(y_g_m), v_finite = lanes_of<V>(kmath::kFiniteMax),
+            v_mid = lanes_of<V>(p.pair_mid), v_half = lanes_of<V>(p.pair_half),
+            v_scale = lanes_of<V>(s.pressure_scale_Pa);
     const double* const wy_row = width_y_m.data();
     const double* const cy_row = centre_y_m.data();
+    long count = 0;  // cells counted by the fast path (the general one counts in n_sum)
     int j = 0;
-    for (; j + 1 < ny; j += 2) {
-      const DoublePair d = spacing_pair(i, j);
-      const DoublePair h = d * v_inv_sigma;
-      if (both_less(pair_fabs(h - v_mid), v_half)) {
-        // both inside the table, where its cubics are positive: both cells are in contact
-        long k0, k1;
-        const DoublePair tau = split_whole((h - v_h_lo) * v_inv_dh, k0, k1);
-        const DoublePair g0 = contact_table_interval(coef, k0, tau.first());
-        const DoublePair g1 = contact_table_interval(coef, k1, tau.second());
-        const DoublePair gp = first_lanes(g0, g1);
-        if (WritePressure) {
-          pressure_Pa(i, j) = s.pressure_scale_Pa * gp.first();
-          pressure_Pa(i, j + 1) = s.pressure_scale_Pa * gp.second();
-        }
-        const DoublePair wy = load_pair(wy_row + j);
-        const DoublePair fw = gp * wy;
+    for (; j + W <= ny; j += W) {
+      const V d = spacing_lanes(i, j);
+      const V h = d * v_inv_sigma;
+      if (all_less(lane_fabs(h - v_mid), v_half)) {
+        // all inside the table, where its cubics are positive: all W cells are in contact
+        long k[W];
+        const V tau = split_whole((h - v_h_lo) * v_inv_dh, k);
+        V gp, ga;
+        contact_table_lanes(coef, k, tau, gp, ga);
+        if (WritePressure) store_pressure(i, j, v_scale * gp);
+        const V wy = load_lanes<V>(wy_row + j);
+        const V fw = gp * wy;
         f_sum = f_sum + fw;
-        a_sum = a_sum + second_lanes(g0, g1) * wy;
-        y_sum = y_sum + fw * (v_y_g - load_pair(cy_row + j));
+        a_sum = a_sum + ga * wy;
+        y_sum = y_sum + fw * (v_y_g - load_lanes<V>(cy_row + j));
         d_sum = d_sum + fw * d;
-        count += 2;
-      } else if (both_less_equal(v_h_hi, h) && both_less_equal(d, v_finite)) {
-        if (WritePressure) pressure_Pa(i, j) = pressure_Pa(i, j + 1) = 0.0;
+        count += W;
+      } else if (all_less_equal(v_h_hi, h) && all_less_equal(d, v_finite)) {
+        if (WritePressure) store_pressure(i, j, zero);
       } else {
-        // (the spacings are read again: d need not stay live across the pair path)
-        const DoublePair g0 = cell(j, spacing_m(i, j)), g1 = cell(j + 1, spacing_m(i, j + 1));
-        add(first_lanes(g0, g1), second_lanes(g0, g1), spacing_pair(i, j), load_pair(wy_row + j),
-            load_pair(cy_row + j));
+        // (the spacings are read again: d need not stay live across the fast path)
+        double gp[W], ga[W];
+        for (int l = 0; l < W; ++l) cell(j + l, spacing_m(i, j + l), gp[l], ga[l]);
+        add(load_lanes<V>(gp), load_lanes<V>(ga), spacing_lanes(i, j), load_lanes<V>(wy_row + j),
+            load_lanes<V>(cy_row + j));
       }
     }
-    if (j < ny) {  // odd last cell, in lane 0
+    for (; j < ny; ++j) {  // the last ny mod W cells, in lane 0
       const double d = spacing_m(i, j);
-      const DoublePair g = cell(j, d);
-      add(pair_of(g.first(), 0.0), pair_of(g.second(), 0.0), pair_of(d, 0.0),
-          pair_of(width_y_m(j), 0.0), pair_of(centre_y_m(j), 0.0));
+      double gp, ga;
+      cell(j, d, gp, ga);
+      add_one(gp, ga, d, j);
     }
     if (deep) {
       for (j = 0; j < ny; ++j) {
@@ -343,26 +392,36 @@ struct ContactReduceFunctor {
         double gp, ga;
         contact_asymptote(p, h, gp, ga);
         if (WritePressure) pressure_Pa(i, j) = s.pressure_scale_Pa * gp;
-        add(pair_of(gp, 0.0), pair_of(ga, 0.0), pair_of(d, 0.0), pair_of(width_y_m(j), 0.0),
-            pair_of(centre_y_m(j), 0.0));
+        add_one(gp, ga, d, j);
       }
     }
-    const double f_row = f_sum.first() + f_sum.second();
+    const double f_row = lane_sum(f_sum);
     const double sx = s.pressure_scale_Pa * width_x_m(i);
     sum.force_N += sx * f_row;
     sum.pitch_moment_Nm += sx * f_row * (x_g_m - centre_x_m(i));
-    sum.roll_moment_Nm += sx * (y_sum.first() + y_sum.second());
-    sum.force_spacing_Nm += sx * (d_sum.first() + d_sum.second());
-    sum.real_area_m2 += s.area_scale * width_x_m(i) * (a_sum.first() + a_sum.second());
-    sum.cells_in_contact += count + static_cast<long>(n_sum.first() + n_sum.second());
+    sum.roll_moment_Nm += sx * lane_sum(y_sum);
+    sum.force_spacing_Nm += sx * lane_sum(d_sum);
+    sum.real_area_m2 += s.area_scale * width_x_m(i) * lane_sum(a_sum);
+    sum.cells_in_contact += count + static_cast<long>(lane_sum(n_sum));
     sum.bad_cells += bad;
   }
-  /// Cells (i, j) and (i, j + 1): one load where j runs along memory (LayoutRight).
-  KOKKOS_FORCEINLINE_FUNCTION DoublePair spacing_pair(const int i, const int j) const {
-    if constexpr (std::is_same<typename ConstView2D::array_layout, Kokkos::LayoutRight>::value)
-      return load_pair(&spacing_m(i, j));
-    else
-      return pair_of(spacing_m(i, j), spacing_m(i, j + 1));
+  /// Cells (i, j .. j + W - 1): one load where j runs along memory (LayoutRight).
+  KOKKOS_FORCEINLINE_FUNCTION Lanes spacing_lanes(const int i, const int j) const {
+    if constexpr (std::is_same<typename ConstView2D::array_layout, Kokkos::LayoutRight>::value) {
+      return load_lanes<Lanes>(&spacing_m(i, j));
+    } else {
+      double d[LaneCount<Lanes>::value];
+      for (int l = 0; l < LaneCount<Lanes>::value; ++l) d[l] = spacing_m(i, j + l);
+      return load_lanes<Lanes>(d);
+    }
+  }
+  /// pressure_Pa(i, j + l) = v lane l.
+  KOKKOS_FORCEINLINE_FUNCTION void store_pressure(const int i, const int j, const Lanes v) const {
+    if constexpr (std::is_same<typename View2D::array_layout, Kokkos::LayoutRight>::value) {
+      store_lanes(&pressure_Pa(i, j), v);
+    } else {
+      for (int l = 0; l < LaneCount<Lanes>::value; ++l) pressure_Pa(i, j + l) = lane_of(v, l);
+    }
   }
   KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v = value_type(); }
   KOKKOS_INLINE_FUNCTION void join(value_type& a, const value_type& b) const { add(a, b); }

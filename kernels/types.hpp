@@ -366,14 +366,220 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair operator-(const DoublePair& a) {
 #endif
 }
 
-/// The lane operations for code written once for double and DoublePair (T): a constant in
-/// every lane, and select_greater, fabs and fmax lane by lane.
+/// Four doubles operated on together, lane by lane: the contact reduction's four-cell step
+/// (kernels/contact.hpp). One AVX instruction per operation where the host compiler targets
+/// 256-bit vectors (LIFTOFF_HOST_ARCH, CMakeLists.txt), a plain array elsewhere; each lane does
+/// the same IEEE operations either way. kWideHostVectors says whether the 256-bit form is on:
+/// code that has a two-lane form as well picks between them by it.
+#if defined(LIFTOFF_VECTOR_PAIR) && defined(__AVX__) && defined(__has_builtin)
+#if __has_builtin(__builtin_shufflevector)
+#define LIFTOFF_VECTOR_QUAD 1
+#endif
+#endif
+#ifdef LIFTOFF_VECTOR_QUAD
+constexpr bool kWideHostVectors = true;
+#else
+constexpr bool kWideHostVectors = false;
+#endif
+struct DoubleQuad {
+#ifdef LIFTOFF_VECTOR_QUAD
+  typedef double Vec __attribute__((vector_size(32)));
+  Vec v;
+#else
+  double v[4];
+#endif
+  KOKKOS_FORCEINLINE_FUNCTION double lane(const int l) const { return v[l]; }
+};
+/// (p[0], p[1], p[2], p[3]) (any alignment).
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad load_quad(const double* p) {
+  DoubleQuad r;
+#ifdef LIFTOFF_VECTOR_QUAD
+  __builtin_memcpy(&r.v, p, sizeof(r.v));
+#else
+  for (int l = 0; l < 4; ++l) r.v[l] = p[l];
+#endif
+  return r;
+}
+/// p[0..3] = v (any alignment).
+KOKKOS_FORCEINLINE_FUNCTION void store_quad(double* p, const DoubleQuad& v) {
+#ifdef LIFTOFF_VECTOR_QUAD
+  __builtin_memcpy(p, &v.v, sizeof(v.v));
+#else
+  for (int l = 0; l < 4; ++l) p[l] = v.v[l];
+#endif
+}
+/// (lo[0], lo[1], hi[0], hi[1]) from two 16-byte aligned addresses (the caller guarantees it).
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad join_pairs_aligned(const double* lo, const double* hi) {
+  DoubleQuad r;
+#ifdef LIFTOFF_VECTOR_QUAD
+  const DoublePair::Vec a = *static_cast<const DoublePair::Vec*>(__builtin_assume_aligned(lo, 16));
+  const DoublePair::Vec b = *static_cast<const DoublePair::Vec*>(__builtin_assume_aligned(hi, 16));
+  r.v = __builtin_shufflevector(a, b, 0, 1, 2, 3);
+#else
+  r.v[0] = lo[0];
+  r.v[1] = lo[1];
+  r.v[2] = hi[0];
+  r.v[3] = hi[1];
+#endif
+  return r;
+}
+/// Odd = 0: (a0, b0, a2, b2); Odd = 1: (a1, b1, a3, b3): unpcklpd / unpckhpd in each 128-bit
+/// half.
+template <int Odd>
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad interleave(const DoubleQuad& a, const DoubleQuad& b) {
+  DoubleQuad r;
+#ifdef LIFTOFF_VECTOR_QUAD
+  r.v = __builtin_shufflevector(a.v, b.v, Odd, 4 + Odd, 2 + Odd, 6 + Odd);
+#else
+  r.v[0] = a.v[Odd];
+  r.v[1] = b.v[Odd];
+  r.v[2] = a.v[2 + Odd];
+  r.v[3] = b.v[2 + Odd];
+#endif
+  return r;
+}
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad interleave_even(const DoubleQuad& a, const DoubleQuad& b) {
+  return interleave<0>(a, b);
+}
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad interleave_odd(const DoubleQuad& a, const DoubleQuad& b) {
+  return interleave<1>(a, b);
+}
+/// (a0, a0, a2, a2) and (a1, a1, a3, a3).
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad duplicate_even(const DoubleQuad& a) {
+  return interleave_even(a, a);
+}
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad duplicate_odd(const DoubleQuad& a) {
+  return interleave_odd(a, a);
+}
+#ifdef LIFTOFF_VECTOR_QUAD
+#define LIFTOFF_QUAD_OP(op)                                                                      \
+  KOKKOS_FORCEINLINE_FUNCTION DoubleQuad operator op(const DoubleQuad& a, const DoubleQuad& b) { \
+    DoubleQuad r;                                                                                \
+    r.v = a.v op b.v;                                                                            \
+    return r;                                                                                    \
+  }
+#else
+#define LIFTOFF_QUAD_OP(op)                                                                      \
+  KOKKOS_FORCEINLINE_FUNCTION DoubleQuad operator op(const DoubleQuad& a, const DoubleQuad& b) { \
+    DoubleQuad r;                                                                                \
+    for (int l = 0; l < 4; ++l) r.v[l] = a.v[l] op b.v[l];                                       \
+    return r;                                                                                    \
+  }
+#endif
+LIFTOFF_QUAD_OP(+)
+LIFTOFF_QUAD_OP(-)
+LIFTOFF_QUAD_OP(*)
+#undef LIFTOFF_QUAD_OP
+/// Lane by lane a > b ? x : y (false where a or b is NaN).
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad select_greater(const DoubleQuad& a, const DoubleQuad& b,
+                                                      const DoubleQuad& x, const DoubleQuad& y) {
+  DoubleQuad r;
+#ifdef LIFTOFF_VECTOR_QUAD
+  r.v = a.v > b.v ? x.v : y.v;
+#else
+  for (int l = 0; l < 4; ++l) r.v[l] = a.v[l] > b.v[l] ? x.v[l] : y.v[l];
+#endif
+  return r;
+}
+/// Lane by lane |a| (the sign bit cleared, as fabs).
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad lane_fabs(const DoubleQuad& a) {
+  DoubleQuad r;
+#ifdef LIFTOFF_VECTOR_QUAD
+  typedef long long Bits __attribute__((vector_size(32)));
+  const long long m = 0x7fffffffffffffffLL;
+  r.v = reinterpret_cast<DoubleQuad::Vec>(reinterpret_cast<Bits>(a.v) & Bits{m, m, m, m});
+#else
+  for (int l = 0; l < 4; ++l) r.v[l] = kmath::fabs(a.v[l]);
+#endif
+  return r;
+}
+/// True where a < b (a <= b) in all four lanes (false where a lane is NaN): vmovmskpd.
+KOKKOS_FORCEINLINE_FUNCTION bool all_less(const DoubleQuad& a, const DoubleQuad& b) {
+#ifdef LIFTOFF_VECTOR_QUAD
+  return __builtin_ia32_movmskpd256(a.v < b.v) == 15;
+#else
+  return a.v[0] < b.v[0] && a.v[1] < b.v[1] && a.v[2] < b.v[2] && a.v[3] < b.v[3];
+#endif
+}
+KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoubleQuad& a, const DoubleQuad& b) {
+#ifdef LIFTOFF_VECTOR_QUAD
+  return __builtin_ia32_movmskpd256(a.v <= b.v) == 15;
+#else
+  return a.v[0] <= b.v[0] && a.v[1] <= b.v[1] && a.v[2] <= b.v[2] && a.v[3] <= b.v[3];
+#endif
+}
+/// split_whole lane by lane: k[l] and the fractions.
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole(const DoubleQuad& x, long* k) {
+  DoubleQuad tau;
+#ifdef LIFTOFF_VECTOR_QUAD
+  typedef long long Bits __attribute__((vector_size(32)));
+  const DoubleQuad::Vec magic = {kWholeMagic, kWholeMagic, kWholeMagic, kWholeMagic};
+  const DoubleQuad::Vec t = (x.v - 0.5) + magic;
+  const Bits bits = reinterpret_cast<Bits>(t);
+  for (int l = 0; l < 4; ++l) k[l] = static_cast<long>(static_cast<std::uint32_t>(bits[l]));
+  tau.v = x.v - (t - magic);
+#else
+  for (int l = 0; l < 4; ++l) tau.v[l] = split_whole(x.v[l], k[l]);
+#endif
+  return tau;
+}
+
+/// Code written once for DoublePair and DoubleQuad (V): the lane count, loads and stores of V
+/// consecutive doubles, the lanes' sum, all-lane compares, split_whole into an array.
+template <class V>
+struct LaneCount;
+template <>
+struct LaneCount<DoublePair> {
+  static constexpr int value = 2;
+};
+template <>
+struct LaneCount<DoubleQuad> {
+  static constexpr int value = 4;
+};
+template <class V>
+KOKKOS_FORCEINLINE_FUNCTION V load_lanes(const double* p) {
+  if constexpr (std::is_same<V, DoublePair>::value)
+    return load_pair(p);
+  else
+    return load_quad(p);
+}
+KOKKOS_FORCEINLINE_FUNCTION void store_lanes(double* p, const DoublePair& v) { store_pair(p, v); }
+KOKKOS_FORCEINLINE_FUNCTION void store_lanes(double* p, const DoubleQuad& v) { store_quad(p, v); }
+KOKKOS_FORCEINLINE_FUNCTION double lane_of(const DoublePair& v, const int l) {
+  return l == 0 ? v.first() : v.second();
+}
+KOKKOS_FORCEINLINE_FUNCTION double lane_of(const DoubleQuad& v, const int l) { return v.lane(l); }
+/// The lanes' sum, pairwise: (v0 + v1) and ((v0 + v1) + (v2 + v3)).
+KOKKOS_FORCEINLINE_FUNCTION double lane_sum(const DoublePair& v) { return v.first() + v.second(); }
+KOKKOS_FORCEINLINE_FUNCTION double lane_sum(const DoubleQuad& v) {
+  return (v.lane(0) + v.lane(1)) + (v.lane(2) + v.lane(3));
+}
+KOKKOS_FORCEINLINE_FUNCTION bool all_less(const DoublePair& a, const DoublePair& b) {
+  return both_less(a, b);
+}
+KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoublePair& a, const DoublePair& b) {
+  return both_less_equal(a, b);
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole(const DoublePair& x, long* k) {
+  return split_whole(x, k[0], k[1]);
+}
+/// The lane operations for code written once for double, DoublePair and DoubleQuad (T): a constant
+/// in every lane, and select_greater, fabs and fmax lane by lane.
 template <class T>
 KOKKOS_FORCEINLINE_FUNCTION T lanes_of(double a) {
-  if constexpr (std::is_same<T, double>::value)
+  if constexpr (std::is_same<T, double>::value) {
     return a;
-  else
+  } else if constexpr (std::is_same<T, DoubleQuad>::value) {
+    DoubleQuad r;
+#ifdef LIFTOFF_VECTOR_QUAD
+    r.v = DoubleQuad::Vec{a, a, a, a};
+#else
+    for (int l = 0; l < 4; ++l) r.v[l] = a;
+#endif
+    return r;
+  } else {
     return splat(a);
+  }
 }
 KOKKOS_FORCEINLINE_FUNCTION double select_greater(double a, double b, double x, double y) {
   return a > b ? x : y;

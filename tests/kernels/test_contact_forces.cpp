@@ -229,6 +229,69 @@ void mixed_rows_with_deep_interference() {
   EXPECT_THROW(eval(m, b, x, y, 0.5 * L, 0.5 * W, 1e-4, 0.0, 0.2), Error);
 }
 
+// The row loop's two widths, two and four cells per step (ContactReduceFunctor's Lanes; the
+// build uses one of them, kernels/types.hpp kWideHostVectors), run here side by side on rows that
+// take every branch (deep, fast path, mixed steps, above the table) with every remainder ny mod 4:
+// the same pressure bits, the same count, sums equal to 1e-14 (only their order differs).
+template <class Lanes>
+ContactSums reduce_with(const AsperityContact& m, const View2D& s, const Axis& x, const Axis& y,
+                        const View2D& p) {
+  ContactReduceFunctor<true, Lanes> f;
+  f.spacing_m = s;
+  f.centre_x_m = x.centre;
+  f.centre_y_m = y.centre;
+  f.width_x_m = x.width;
+  f.width_y_m = y.width;
+  f.pressure_Pa = p;
+  f.coef = m.table();
+  f.p = m.table_params();
+  f.s = m.scales();
+  f.x_g_m = 0.4 * L;
+  f.y_g_m = 0.6 * W;
+  ContactSums sums;
+  Kokkos::parallel_reduce("test::contact_lanes", RangePolicy(0, static_cast<int>(s.extent(0))), f,
+                          sums);
+  return sums;
+}
+void two_and_four_cells_per_step() {
+  for (double w : {0.1, 1.0, 1e6, -1.0})
+    for (int ny : {61, 62, 63, 64}) {
+      const Contact c = w > 0 ? ref::ceb_case(w) : ref::gw_case();
+      const AsperityContact m(c);
+      const double sig = c.sigma_m, lo = m.table_params().h_lo, hi = m.table_params().h_hi;
+      const Axis x = make_axis(9, L), y = make_axis(ny, W);
+      // rows 0-2 span everything from below the table to above it; rows 3-5 lie inside the
+      // table (the fast path in every step); rows 6-8 alternate inside / above it cell by cell
+      const View2D s = make_spacing(x, y, [&](double xx, double yy) {
+        const int i = static_cast<int>(xx / L * 8.0 + 0.5),
+                  j = static_cast<int>(yy / W * (ny - 1) + 0.5);
+        if (i < 3) return sig * ((lo - 2.0) + (hi - lo + 4.0) * yy / W + 0.3 * xx / L);
+        if (i < 6) return sig * (-2.0 + 6.0 * yy / W + 0.1 * i);
+        return sig * (j % 3 == 0 ? hi + 1.0 : 0.5 + 0.01 * j);
+      });
+      View2D p2("p2", 9, ny), p4("p4", 9, ny);
+      const ContactSums a = reduce_with<DoublePair>(m, s, x, y, p2);
+      const ContactSums b = reduce_with<DoubleQuad>(m, s, x, y, p4);
+      auto h2 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p2);
+      auto h4 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p4);
+      auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s);
+      for (int i = 0; i < 9; ++i)
+        for (int j = 0; j < ny; ++j) {
+          ASSERT_EQ(h2(i, j), h4(i, j)) << w << " " << ny << " " << i << " " << j;
+          ASSERT_EQ(h2(i, j), m.pressure_Pa(hs(i, j))) << w << " " << ny << " " << i << " " << j;
+        }
+      ASSERT_GT(a.force_N, 0.0);
+      EXPECT_EQ(a.cells_in_contact, b.cells_in_contact);
+      EXPECT_EQ(a.bad_cells, 0);
+      EXPECT_EQ(b.bad_cells, 0);
+      EXPECT_NEAR(a.force_N, b.force_N, 1e-14 * a.force_N);
+      EXPECT_NEAR(a.pitch_moment_Nm, b.pitch_moment_Nm, 1e-14 * a.force_N * L);
+      EXPECT_NEAR(a.roll_moment_Nm, b.roll_moment_Nm, 1e-14 * a.force_N * W);
+      EXPECT_NEAR(a.force_spacing_Nm, b.force_spacing_Nm, 1e-14 * a.force_N * 20.0 * sig);
+      EXPECT_NEAR(a.real_area_m2, b.real_area_m2, 1e-14 * a.real_area_m2);
+    }
+}
+
 // Far above the disk (d > h_hi sigma) nothing is in contact; a non-finite spacing is reported, not summed.
 void no_contact_and_bad_spacing() {
   const Contact c = ref::ceb_case(1.0);
@@ -253,3 +316,4 @@ TEST(ContactForces, TiltedSliderMoments) { tilted_slider_moments(); }
 TEST(ContactForces, FrictionMoments) { friction_moments(); }
 TEST(ContactForces, NoContactAndBadSpacing) { no_contact_and_bad_spacing(); }
 TEST(ContactForces, MixedRowsWithDeepInterference) { mixed_rows_with_deep_interference(); }
+TEST(ContactForces, TwoAndFourCellsPerStep) { two_and_four_cells_per_step(); }
