@@ -65,10 +65,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_CXX_COMPILER MATCHES 
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       # GCC 12 warns inside its own AVX-512 intrinsics as Eigen's 512-bit kernels use them (an
       # "uninitialised" undefined vector, a masked tail load "outside" a small fixed-size
-      # matrix): false positives in system headers, in these files only
+      # matrix): false positives in system headers, in these files only (a build with
+      # -DLIFTOFF_HOST_ARCH= still checks them with every warning on)
       set_source_files_properties(solver/attitude.cpp solver/direct_solver.cpp solver/takeoff.cpp
                                   solver/suspension.cpp PROPERTIES COMPILE_OPTIONS
-                                  "-Wno-maybe-uninitialized;-Wno-array-bounds")
+                                  "-Wno-maybe-uninitialized;-Wno-uninitialized;-Wno-array-bounds")
     endif()
   endif()
 endif()
