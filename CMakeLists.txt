@@ -40,6 +40,7 @@ endif()
 # compiler may evaluate both sides of a branch over floating-point values and so vectorise more
 # loops. Not for nvcc_wrapper (device builds keep nvcc's defaults).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+  set(LIFTOFF_HOST_GNU_LIKE ON)
   add_compile_options(-fno-math-errno -fno-trapping-math)
 endif()
 
@@ -50,7 +51,7 @@ endif()
 # unless the code asks for one. -DLIFTOFF_HOST_ARCH= (empty) builds for the compiler's default
 # target (a binary for any x86-64); any other value is passed as -march=<value>.
 set(LIFTOFF_HOST_ARCH_SUMMARY "compiler default")
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+if(LIFTOFF_HOST_GNU_LIKE)
   add_compile_options(-ffp-contract=off)
   if(NOT LIFTOFF_HOST_ARCH STREQUAL "")
     include(CheckCXXCompilerFlag)

@@ -294,7 +294,7 @@ struct ContactReduceFunctor {
   /// second pass over the row, only where the row has one, so that the main loop stays small.
   KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
     typedef Lanes V;
-    constexpr int W = LaneCount<V>::value;
+    constexpr int W = V::lanes;
     const int ny = static_cast<int>(spacing_m.extent(1));
     const double inv_sigma = s.inv_sigma, h_lo = p.h_lo, h_hi = p.h_hi;
     const V zero = lanes_of<V>(0.0);
@@ -410,8 +410,8 @@ struct ContactReduceFunctor {
     if constexpr (std::is_same<typename ConstView2D::array_layout, Kokkos::LayoutRight>::value) {
       return load_lanes<Lanes>(&spacing_m(i, j));
     } else {
-      double d[LaneCount<Lanes>::value];
-      for (int l = 0; l < LaneCount<Lanes>::value; ++l) d[l] = spacing_m(i, j + l);
+      double d[Lanes::lanes];
+      for (int l = 0; l < Lanes::lanes; ++l) d[l] = spacing_m(i, j + l);
       return load_lanes<Lanes>(d);
     }
   }
@@ -420,7 +420,7 @@ struct ContactReduceFunctor {
     if constexpr (std::is_same<typename View2D::array_layout, Kokkos::LayoutRight>::value) {
       store_lanes(&pressure_Pa(i, j), v);
     } else {
-      for (int l = 0; l < LaneCount<Lanes>::value; ++l) pressure_Pa(i, j + l) = lane_of(v, l);
+      for (int l = 0; l < Lanes::lanes; ++l) pressure_Pa(i, j + l) = v.lane(l);
     }
   }
   KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v = value_type(); }

@@ -182,8 +182,10 @@ struct DoublePair {
 #else
   double v[2];
 #endif
+  static constexpr int lanes = 2;
   KOKKOS_FORCEINLINE_FUNCTION double first() const { return v[0]; }
   KOKKOS_FORCEINLINE_FUNCTION double second() const { return v[1]; }
+  KOKKOS_FORCEINLINE_FUNCTION double lane(const int l) const { return v[l]; }
 };
 /// (a, b).
 KOKKOS_FORCEINLINE_FUNCTION DoublePair pair_of(double a, double b) {
@@ -290,7 +292,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool both_set(const PairMask m) {
 }  // namespace detail
 #endif
 /// True where a < b in both lanes (false where a lane is NaN).
-KOKKOS_FORCEINLINE_FUNCTION bool both_less(const DoublePair& a, const DoublePair& b) {
+KOKKOS_FORCEINLINE_FUNCTION bool all_less(const DoublePair& a, const DoublePair& b) {
 #ifdef LIFTOFF_VECTOR_PAIR
   return detail::both_set(a.v < b.v);
 #else
@@ -298,7 +300,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool both_less(const DoublePair& a, const DoublePair
 #endif
 }
 /// True where a <= b in both lanes (false where a lane is NaN).
-KOKKOS_FORCEINLINE_FUNCTION bool both_less_equal(const DoublePair& a, const DoublePair& b) {
+KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoublePair& a, const DoublePair& b) {
 #ifdef LIFTOFF_VECTOR_PAIR
   return detail::both_set(a.v <= b.v);
 #else
@@ -317,20 +319,21 @@ KOKKOS_FORCEINLINE_FUNCTION double split_whole(const double x, long& k) {
   k = static_cast<long>(static_cast<std::uint32_t>(double_bits(t)));  // 1.5 * 2^52 + k
   return x - (t - kWholeMagic);
 }
-KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole(const DoublePair& x, long& k0, long& k1) {
+/// The pair version: k[0], k[1] and the fractions.
+KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole(const DoublePair& x, long* k) {
 #ifdef LIFTOFF_VECTOR_PAIR
   typedef long long Bits __attribute__((vector_size(16)));
   const DoublePair::Vec magic = {kWholeMagic, kWholeMagic};
   const DoublePair::Vec t = (x.v - 0.5) + magic;
   const Bits bits = reinterpret_cast<Bits>(t);
-  k0 = static_cast<long>(static_cast<std::uint32_t>(bits[0]));
-  k1 = static_cast<long>(static_cast<std::uint32_t>(bits[1]));
+  k[0] = static_cast<long>(static_cast<std::uint32_t>(bits[0]));
+  k[1] = static_cast<long>(static_cast<std::uint32_t>(bits[1]));
   DoublePair tau;
   tau.v = x.v - (t - magic);
   return tau;
 #else
-  const double tau0 = split_whole(x.v[0], k0);
-  return pair_of(tau0, split_whole(x.v[1], k1));
+  const double tau0 = split_whole(x.v[0], k[0]);
+  return pair_of(tau0, split_whole(x.v[1], k[1]));
 #endif
 }
 /// (a.first, b.first) and (a.second, b.second): the 2 x 2 transpose of two pairs.
@@ -388,6 +391,7 @@ struct DoubleQuad {
 #else
   double v[4];
 #endif
+  static constexpr int lanes = 4;
   KOKKOS_FORCEINLINE_FUNCTION double lane(const int l) const { return v[l]; }
 };
 /// (p[0], p[1], p[2], p[3]) (any alignment).
@@ -508,7 +512,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoubleQuad& a, const Doubl
   return a.v[0] <= b.v[0] && a.v[1] <= b.v[1] && a.v[2] <= b.v[2] && a.v[3] <= b.v[3];
 #endif
 }
-/// split_whole lane by lane: k[l] and the fractions.
+/// The quad version: k[0 .. 3] and the fractions.
 KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole(const DoubleQuad& x, long* k) {
   DoubleQuad tau;
 #ifdef LIFTOFF_VECTOR_QUAD
@@ -524,18 +528,8 @@ KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole(const DoubleQuad& x, long* k)
   return tau;
 }
 
-/// Code written once for DoublePair and DoubleQuad (V): the lane count, loads and stores of V
-/// consecutive doubles, the lanes' sum, all-lane compares, split_whole into an array.
-template <class V>
-struct LaneCount;
-template <>
-struct LaneCount<DoublePair> {
-  static constexpr int value = 2;
-};
-template <>
-struct LaneCount<DoubleQuad> {
-  static constexpr int value = 4;
-};
+/// Code written once for DoublePair and DoubleQuad (V, V::lanes lanes): loads and stores of
+/// V::lanes consecutive doubles, the lanes' sum.
 template <class V>
 KOKKOS_FORCEINLINE_FUNCTION V load_lanes(const double* p) {
   if constexpr (std::is_same<V, DoublePair>::value)
@@ -545,23 +539,10 @@ KOKKOS_FORCEINLINE_FUNCTION V load_lanes(const double* p) {
 }
 KOKKOS_FORCEINLINE_FUNCTION void store_lanes(double* p, const DoublePair& v) { store_pair(p, v); }
 KOKKOS_FORCEINLINE_FUNCTION void store_lanes(double* p, const DoubleQuad& v) { store_quad(p, v); }
-KOKKOS_FORCEINLINE_FUNCTION double lane_of(const DoublePair& v, const int l) {
-  return l == 0 ? v.first() : v.second();
-}
-KOKKOS_FORCEINLINE_FUNCTION double lane_of(const DoubleQuad& v, const int l) { return v.lane(l); }
 /// The lanes' sum, pairwise: (v0 + v1) and ((v0 + v1) + (v2 + v3)).
 KOKKOS_FORCEINLINE_FUNCTION double lane_sum(const DoublePair& v) { return v.first() + v.second(); }
 KOKKOS_FORCEINLINE_FUNCTION double lane_sum(const DoubleQuad& v) {
   return (v.lane(0) + v.lane(1)) + (v.lane(2) + v.lane(3));
-}
-KOKKOS_FORCEINLINE_FUNCTION bool all_less(const DoublePair& a, const DoublePair& b) {
-  return both_less(a, b);
-}
-KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoublePair& a, const DoublePair& b) {
-  return both_less_equal(a, b);
-}
-KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole(const DoublePair& x, long* k) {
-  return split_whole(x, k[0], k[1]);
 }
 /// The lane operations for code written once for double, DoublePair and DoubleQuad (T): a constant
 /// in every lane, and select_greater, fabs and fmax lane by lane.
