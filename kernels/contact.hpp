@@ -110,9 +110,11 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table_interval(const CoefView& co
   const DoublePair tau = splat(tau_in);
   const double* c = coef.data() + kContactCoefPerInterval * k;  // 16-byte aligned (set-up checks)
   // Estrin's split (c0 + c1 t) + t^2 (c2 + c3 t): one multiply more than Horner's rule, half
-  // its dependency chain (the reduction's pair path is bound by that latency)
-  return (load_pair_aligned(c) + tau * load_pair_aligned(c + 2)) +
-         (tau * tau) * (load_pair_aligned(c + 4) + tau * load_pair_aligned(c + 6));
+  // its dependency chain (the reduction's pair path is bound by that latency); three fused
+  // multiply-adds where the target has them (kernels/types.hpp, fused_mul_add)
+  return fused_mul_add(tau * tau,
+                       fused_mul_add(tau, load_pair_aligned(c + 6), load_pair_aligned(c + 4)),
+                       fused_mul_add(tau, load_pair_aligned(c + 2), load_pair_aligned(c)));
 }
 
 /// G_p and G_a of two or four cells at once, on table intervals k[l] at fractions tau: each lane
@@ -138,8 +140,10 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_table_lanes(const CoefView& coef, const
   const double *ca = c + kContactCoefPerInterval * k[0], *cb = c + kContactCoefPerInterval * k[1],
                *cc = c + kContactCoefPerInterval * k[2], *cd = c + kContactCoefPerInterval * k[3];
   auto cubic = [](const double* lo, const double* hi, const DoubleQuad t) {
-    return (join_pairs_aligned(lo, hi) + t * join_pairs_aligned(lo + 2, hi + 2)) +
-           (t * t) * (join_pairs_aligned(lo + 4, hi + 4) + t * join_pairs_aligned(lo + 6, hi + 6));
+    return fused_mul_add(
+        t * t,
+        fused_mul_add(t, join_pairs_aligned(lo + 6, hi + 6), join_pairs_aligned(lo + 4, hi + 4)),
+        fused_mul_add(t, join_pairs_aligned(lo + 2, hi + 2), join_pairs_aligned(lo, hi)));
   };
   const DoubleQuad ac = cubic(ca, cc, duplicate_even(tau)), bd = cubic(cb, cd, duplicate_odd(tau));
   gp = interleave_even(ac, bd);
@@ -150,12 +154,12 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_table_lanes(const CoefView& coef, const
 template <class CoefView>
 KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table(const CoefView& coef,
                                                      const ContactTableParams& p, double h) {
-  const double x = (h - p.h_lo) * p.inv_dh;
+  const double u = h - p.h_lo;
   long k;
-  double tau = split_whole(x, k);
+  double tau = split_whole(u, p.inv_dh, k);
   if (k >= p.n_intervals) {  // h just below h_hi, x rounded up to n_intervals
     k = p.n_intervals - 1;
-    tau = x - k;
+    tau = fused_mul_add(u, p.inv_dh, -static_cast<double>(k));
   }
   return contact_table_interval(coef, k, tau);
 }
@@ -189,16 +193,17 @@ KOKKOS_INLINE_FUNCTION double contact_pressure_integral(const CoefView& coef,
     contact_asymptote(p, h, gp, ga);
     return gp;
   }
-  const double x = (h - p.h_lo) * p.inv_dh;
+  const double u = h - p.h_lo;
   long k;
-  double tau = split_whole(x, k);
-  if (k >= p.n_intervals) {
+  double tau = split_whole(u, p.inv_dh, k);
+  if (k >= p.n_intervals) {  // as in contact_table
     k = p.n_intervals - 1;
-    tau = x - k;
+    tau = fused_mul_add(u, p.inv_dh, -static_cast<double>(k));
   }
   const long b = kContactCoefPerInterval * k;
   // the first lane of contact_table_interval, operation for operation
-  return (coef(b) + tau * coef(b + 2)) + (tau * tau) * (coef(b + 4) + tau * coef(b + 6));
+  return fused_mul_add(tau * tau, fused_mul_add(tau, coef(b + 6), coef(b + 4)),
+                       fused_mul_add(tau, coef(b + 2), coef(b)));
 }
 
 /// Scales from the nondimensional integrals to SI: p_c = pressure_scale G_p, A_r/A = area_scale
@@ -307,9 +312,9 @@ struct ContactReduceFunctor {
       const V on = select_greater(gp, zero, lanes_of<V>(1.0), zero);
       const V fw = select_greater(gp, zero, gp, zero) * wy;
       f_sum = f_sum + fw;
-      a_sum = a_sum + select_greater(gp, zero, ga, zero) * wy;
-      y_sum = y_sum + fw * (lanes_of<V>(y_g_m) - cy);
-      d_sum = d_sum + fw * d;
+      a_sum = fused_mul_add(select_greater(gp, zero, ga, zero), wy, a_sum);
+      y_sum = fused_mul_add(fw, lanes_of<V>(y_g_m) - cy, y_sum);
+      d_sum = fused_mul_add(fw, d, d_sum);
       n_sum = n_sum + on;
     };
     // adds one cell's integrals in lane 0
@@ -349,7 +354,9 @@ struct ContactReduceFunctor {
             v_scale = lanes_of<V>(s.pressure_scale_Pa);
     const double* const wy_row = width_y_m.data();
     const double* const cy_row = centre_y_m.data();
-    long count = 0;  // cells counted by the fast path (the general one counts in n_sum)
+    // The fast path's cells are counted as W per step, from the steps that took another path
+    // (the general path counts its cells in n_sum): the fast path then keeps no count of its own.
+    long other_steps = 0;
     int j = 0;
     for (; j + W <= ny; j += W) {
       const V d = spacing_lanes(i, j);
@@ -357,20 +364,21 @@ struct ContactReduceFunctor {
       if (all_less(lane_fabs(h - v_mid), v_half)) {
         // all inside the table, where its cubics are positive: all W cells are in contact
         long k[W];
-        const V tau = split_whole((h - v_h_lo) * v_inv_dh, k);
+        const V tau = split_whole(h - v_h_lo, v_inv_dh, k);
         V gp, ga;
         contact_table_lanes(coef, k, tau, gp, ga);
         if (WritePressure) store_pressure(i, j, v_scale * gp);
         const V wy = load_lanes<V>(wy_row + j);
         const V fw = gp * wy;
         f_sum = f_sum + fw;
-        a_sum = a_sum + ga * wy;
-        y_sum = y_sum + fw * (v_y_g - load_lanes<V>(cy_row + j));
-        d_sum = d_sum + fw * d;
-        count += W;
+        a_sum = fused_mul_add(ga, wy, a_sum);
+        y_sum = fused_mul_add(fw, v_y_g - load_lanes<V>(cy_row + j), y_sum);
+        d_sum = fused_mul_add(fw, d, d_sum);
       } else if (all_less_equal(v_h_hi, h) && all_less_equal(d, v_finite)) {
         if (WritePressure) store_pressure(i, j, zero);
+        ++other_steps;
       } else {
+        ++other_steps;
         // (the spacings are read again: d need not stay live across the fast path)
         double gp[W], ga[W];
         for (int l = 0; l < W; ++l) cell(j + l, spacing_m(i, j + l), gp[l], ga[l]);
@@ -402,7 +410,8 @@ struct ContactReduceFunctor {
     sum.roll_moment_Nm += sx * lane_sum(y_sum);
     sum.force_spacing_Nm += sx * lane_sum(d_sum);
     sum.real_area_m2 += s.area_scale * width_x_m(i) * lane_sum(a_sum);
-    sum.cells_in_contact += count + static_cast<long>(lane_sum(n_sum));
+    const long fast_cells = W * (ny / W - other_steps);
+    sum.cells_in_contact += fast_cells + static_cast<long>(lane_sum(n_sum));
     sum.bad_cells += bad;
   }
   /// Cells (i, j .. j + W - 1): one load where j runs along memory (LayoutRight).

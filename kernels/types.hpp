@@ -187,6 +187,27 @@ struct DoublePair {
   KOKKOS_FORCEINLINE_FUNCTION double second() const { return v[1]; }
   KOKKOS_FORCEINLINE_FUNCTION double lane(const int l) const { return v[l]; }
 };
+/// Fused multiply-add a * b + c, rounded once, where the host target has FMA (x86 with
+/// __FMA__, e.g. -march=native on any CPU since 2013) and the vector forms are on: then the
+/// scalar, pair and quad forms below all use the instruction, so every path of the contact lookup
+/// keeps the same bits. Elsewhere (the compiler's default x86-64 target, other host compilers,
+/// device code) it is the multiply and then the add, as written: -ffp-contract=off
+/// (CMakeLists.txt) keeps the compiler from fusing anything else. kFusedMultiplyAdd says which.
+#if defined(LIFTOFF_VECTOR_PAIR) && defined(__FMA__)
+#define LIFTOFF_FUSED_MULTIPLY_ADD 1
+#endif
+#ifdef LIFTOFF_FUSED_MULTIPLY_ADD
+constexpr bool kFusedMultiplyAdd = true;
+#else
+constexpr bool kFusedMultiplyAdd = false;
+#endif
+KOKKOS_FORCEINLINE_FUNCTION double fused_mul_add(const double a, const double b, const double c) {
+#ifdef LIFTOFF_FUSED_MULTIPLY_ADD
+  return __builtin_fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
 /// (a, b).
 KOKKOS_FORCEINLINE_FUNCTION DoublePair pair_of(double a, double b) {
   DoublePair r;
@@ -258,6 +279,17 @@ KOKKOS_FORCEINLINE_FUNCTION DoublePair operator/(const DoublePair& a, const Doub
   return pair_of(a.v[0] / b.v[0], a.v[1] / b.v[1]);
 #endif
 }
+/// Lane by lane a * b + c: fused where kFusedMultiplyAdd (one FMA instruction), else as written.
+KOKKOS_FORCEINLINE_FUNCTION DoublePair fused_mul_add(const DoublePair& a, const DoublePair& b,
+                                                     const DoublePair& c) {
+#ifdef LIFTOFF_FUSED_MULTIPLY_ADD
+  DoublePair r;
+  r.v = __builtin_ia32_vfmaddpd(a.v, b.v, c.v);
+  return r;
+#else
+  return a * b + c;
+#endif
+}
 /// p[0], p[1] = v (any alignment).
 KOKKOS_FORCEINLINE_FUNCTION void store_pair(double* p, const DoublePair& v) {
 #ifdef LIFTOFF_VECTOR_PAIR
@@ -307,33 +339,35 @@ KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoublePair& a, const Doubl
   return a.v[0] <= b.v[0] && a.v[1] <= b.v[1];
 #endif
 }
-/// Splits 0 <= x < 2^31 into a whole number k and a fraction tau = x - k in [0, 1]: floor(x)
-/// and x - floor(x), except that where x is a whole number k may be x - 1 with tau = 1. It
-/// rounds x - 1/2 to the nearest integer by adding and subtracting 1.5 * 2^52 (x - 1/2 and
-/// x - k are exact), plain IEEE arithmetic and a bit cast, so every backend gets the same bits;
-/// on the host the pair version does both lanes with packed adds, a shorter dependency chain
-/// than two float-to-integer conversions and back.
+/// Splits x = u s (0 <= x < 2^31) into a whole number k and a fraction tau = x - k in [0, 1]:
+/// floor(x) and x - floor(x), except that where x is a whole number k may be x - 1 with tau = 1.
+/// It rounds x - 1/2 to the nearest integer by adding and subtracting 1.5 * 2^52, plain IEEE
+/// arithmetic and a bit cast, so every backend gets the same bits; on the host the pair and quad
+/// versions do all lanes with packed operations, a shorter dependency chain than float-to-integer
+/// conversions and back. Without FMA, x = u s is rounded first, and x - 1/2 and tau = x - k are
+/// exact. With FMA (kFusedMultiplyAdd) the product is not rounded on its own: x - 1/2 and
+/// tau = u s - k are rounded once each, so tau may fall outside [0, 1] by an ulp of x (the cubics
+/// are evaluated there just the same). u >= 0 gives k >= 0.
 constexpr double kWholeMagic = 6755399441055744.0;  // 1.5 * 2^52: its ulp is 1
-KOKKOS_FORCEINLINE_FUNCTION double split_whole(const double x, long& k) {
-  const double t = (x - 0.5) + kWholeMagic;
+KOKKOS_FORCEINLINE_FUNCTION double split_whole(const double u, const double s, long& k) {
+  const double t = fused_mul_add(u, s, -0.5) + kWholeMagic;
   k = static_cast<long>(static_cast<std::uint32_t>(double_bits(t)));  // 1.5 * 2^52 + k
-  return x - (t - kWholeMagic);
+  return fused_mul_add(u, s, kWholeMagic - t);                        // kWholeMagic - t = -k
 }
 /// The pair version: k[0], k[1] and the fractions.
-KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole(const DoublePair& x, long* k) {
+KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole(const DoublePair& u, const DoublePair& s,
+                                                   long* k) {
 #ifdef LIFTOFF_VECTOR_PAIR
   typedef long long Bits __attribute__((vector_size(16)));
-  const DoublePair::Vec magic = {kWholeMagic, kWholeMagic};
-  const DoublePair::Vec t = (x.v - 0.5) + magic;
-  const Bits bits = reinterpret_cast<Bits>(t);
+  const DoublePair magic = splat(kWholeMagic);
+  const DoublePair t = fused_mul_add(u, s, splat(-0.5)) + magic;
+  const Bits bits = reinterpret_cast<Bits>(t.v);
   k[0] = static_cast<long>(static_cast<std::uint32_t>(bits[0]));
   k[1] = static_cast<long>(static_cast<std::uint32_t>(bits[1]));
-  DoublePair tau;
-  tau.v = x.v - (t - magic);
-  return tau;
+  return fused_mul_add(u, s, magic - t);
 #else
-  const double tau0 = split_whole(x.v[0], k[0]);
-  return pair_of(tau0, split_whole(x.v[1], k[1]));
+  const double tau0 = split_whole(u.v[0], s.v[0], k[0]);
+  return pair_of(tau0, split_whole(u.v[1], s.v[1], k[1]));
 #endif
 }
 /// (a.first, b.first) and (a.second, b.second): the 2 x 2 transpose of two pairs.
@@ -474,6 +508,17 @@ LIFTOFF_QUAD_OP(+)
 LIFTOFF_QUAD_OP(-)
 LIFTOFF_QUAD_OP(*)
 #undef LIFTOFF_QUAD_OP
+/// Lane by lane a * b + c: fused where kFusedMultiplyAdd (one FMA instruction), else as written.
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad fused_mul_add(const DoubleQuad& a, const DoubleQuad& b,
+                                                     const DoubleQuad& c) {
+  DoubleQuad r;
+#if defined(LIFTOFF_FUSED_MULTIPLY_ADD) && defined(LIFTOFF_VECTOR_QUAD)
+  r.v = __builtin_ia32_vfmaddpd256(a.v, b.v, c.v);
+#else
+  for (int l = 0; l < 4; ++l) r.v[l] = fused_mul_add(a.v[l], b.v[l], c.v[l]);
+#endif
+  return r;
+}
 /// Lane by lane a > b ? x : y (false where a or b is NaN).
 KOKKOS_FORCEINLINE_FUNCTION DoubleQuad select_greater(const DoubleQuad& a, const DoubleQuad& b,
                                                       const DoubleQuad& x, const DoubleQuad& y) {
@@ -513,17 +558,20 @@ KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoubleQuad& a, const Doubl
 #endif
 }
 /// The quad version: k[0 .. 3] and the fractions.
-KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole(const DoubleQuad& x, long* k) {
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole(const DoubleQuad& u, const DoubleQuad& s,
+                                                   long* k) {
   DoubleQuad tau;
 #ifdef LIFTOFF_VECTOR_QUAD
   typedef long long Bits __attribute__((vector_size(32)));
-  const DoubleQuad::Vec magic = {kWholeMagic, kWholeMagic, kWholeMagic, kWholeMagic};
-  const DoubleQuad::Vec t = (x.v - 0.5) + magic;
-  const Bits bits = reinterpret_cast<Bits>(t);
+  DoubleQuad magic, half;
+  magic.v = DoubleQuad::Vec{kWholeMagic, kWholeMagic, kWholeMagic, kWholeMagic};
+  half.v = DoubleQuad::Vec{-0.5, -0.5, -0.5, -0.5};
+  const DoubleQuad t = fused_mul_add(u, s, half) + magic;
+  const Bits bits = reinterpret_cast<Bits>(t.v);
   for (int l = 0; l < 4; ++l) k[l] = static_cast<long>(static_cast<std::uint32_t>(bits[l]));
-  tau.v = x.v - (t - magic);
+  tau = fused_mul_add(u, s, magic - t);
 #else
-  for (int l = 0; l < 4; ++l) tau.v[l] = split_whole(x.v[l], k[l]);
+  for (int l = 0; l < 4; ++l) tau.v[l] = split_whole(u.v[l], s.v[l], k[l]);
 #endif
   return tau;
 }
