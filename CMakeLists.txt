@@ -47,8 +47,9 @@ endif()
 # Host instruction set. By default the code is compiled for the build machine's CPU
 # (-march=native): where it has AVX the contact reduction takes four cells per step instead of
 # two (kernels/types.hpp, DoubleQuad), and the compiler may use wider vectors elsewhere.
-# -ffp-contract=off keeps the results the same bits on every target: no fused multiply-add
-# unless the code asks for one. -DLIFTOFF_HOST_ARCH= (empty) builds for the compiler's default
+# -ffp-contract=off: no fused multiply-add unless the code asks for one (only the contact lookup
+# does, through fused_mul_add in kernels/types.hpp, where the target has FMA), so that every
+# path of a kernel keeps the same bits. -DLIFTOFF_HOST_ARCH= (empty) builds for the compiler's default
 # target (a binary for any x86-64); any other value is passed as -march=<value>.
 set(LIFTOFF_HOST_ARCH_SUMMARY "compiler default")
 if(LIFTOFF_HOST_GNU_LIKE)

@@ -346,8 +346,9 @@ KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoublePair& a, const Doubl
 /// versions do all lanes with packed operations, a shorter dependency chain than float-to-integer
 /// conversions and back. Without FMA, x = u s is rounded first, and x - 1/2 and tau = x - k are
 /// exact. With FMA (kFusedMultiplyAdd) the product is not rounded on its own: x - 1/2 and
-/// tau = u s - k are rounded once each, so tau may fall outside [0, 1] by an ulp of x (the cubics
-/// are evaluated there just the same). u >= 0 gives k >= 0.
+/// tau = u s - k are rounded once each, so where x lies within an ulp of a whole number k may be
+/// that number from either side and tau may fall outside [0, 1] by that ulp (the cubics are
+/// evaluated there just the same). u >= 0 gives k >= 0; callers clamp k at their upper end.
 constexpr double kWholeMagic = 6755399441055744.0;  // 1.5 * 2^52: its ulp is 1
 KOKKOS_FORCEINLINE_FUNCTION double split_whole(const double u, const double s, long& k) {
   const double t = fused_mul_add(u, s, -0.5) + kWholeMagic;

@@ -3,6 +3,7 @@
 // (AsperityContact::pressure_field on 1-D Views) unless a test says otherwise.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -271,6 +272,54 @@ void table_builds_for_any_plasticity_index() {
   expect_matches_reference(nut, m, h, 1e-6, "R = 1 um");
 }
 
+// 8. The lookup's arithmetic helpers (kernels/types.hpp). fused_mul_add rounds once exactly
+// where kFusedMultiplyAdd says so, in its scalar, pair and quad forms alike: (1 + e)(1 - e) - 1
+// with e = 2^-30 is -2^-60 exactly, and 0 when the product is rounded first. split_whole(u, s)
+// gives the interval k = floor(u s) (or the next whole number either way within an ulp of one)
+// with tau = u s - k to an ulp of u s, the same bits in every lane form, for u s from 0 to past
+// the table's size.
+void lookup_arithmetic() {
+  const double e = std::ldexp(1.0, -30), a = 1.0 + e, b = 1.0 - e;
+  const double want = kFusedMultiplyAdd ? -std::ldexp(1.0, -60) : 0.0;
+  EXPECT_EQ(fused_mul_add(a, b, -1.0), want);
+  const DoublePair p2 = fused_mul_add(splat(a), splat(b), splat(-1.0));
+  EXPECT_EQ(p2.first(), want);
+  EXPECT_EQ(p2.second(), want);
+  const DoubleQuad q4 =
+      fused_mul_add(lanes_of<DoubleQuad>(a), lanes_of<DoubleQuad>(b), lanes_of<DoubleQuad>(-1.0));
+  for (int l = 0; l < 4; ++l) EXPECT_EQ(q4.lane(l), want) << "lane " << l;
+
+  const double s = 213.42;  // ~ the default table's 1/spacing
+  int bad = 0;
+  for (int n = 0; n < 40000; ++n) {
+    // whole-number products, their neighbours and points in between
+    const double x = 0.25 * n + (n % 7 == 0 ? 1e-13 : 0.0);
+    double u[4];
+    for (int l = 0; l < 4; ++l) u[l] = (x + 0.37 * l) / s;
+    long k1[4], k2[4], k4[4];
+    double t1[4];
+    for (int l = 0; l < 4; ++l) t1[l] = split_whole(u[l], s, k1[l]);
+    const DoublePair ta = split_whole(pair_of(u[0], u[1]), splat(s), k2);
+    const DoublePair tb = split_whole(pair_of(u[2], u[3]), splat(s), k2 + 2);
+    const DoubleQuad tq = split_whole(load_lanes<DoubleQuad>(u), lanes_of<DoubleQuad>(s), k4);
+    const double t2[4] = {ta.first(), ta.second(), tb.first(), tb.second()};
+    for (int l = 0; l < 4; ++l) {
+      const long double exact = static_cast<long double>(u[l]) * s;  // 64-bit mantissa
+      const long double ulp = 2.3e-16L * std::max(1.0L, exact);      // of u s
+      // k = floor(u s), or the next whole number either way where u s is within an ulp of it
+      const bool k_ok = exact - k1[l] >= -ulp && exact - k1[l] <= 1.0L + ulp;
+      const bool t_ok = std::fabs(static_cast<long double>(t1[l]) - (exact - k1[l])) <= ulp &&
+                        t1[l] >= -ulp && t1[l] <= 1.0L + ulp;
+      const bool same = k2[l] == k1[l] && k4[l] == k1[l] && t2[l] == t1[l] && tq.lane(l) == t1[l];
+      if (!(k_ok && t_ok && same) && ++bad <= 5)
+        ADD_FAILURE() << "u s = " << static_cast<double>(exact) << ": k " << k1[l] << " (pair "
+                      << k2[l] << ", quad " << k4[l] << "), tau " << t1[l] << " (pair " << t2[l]
+                      << ", quad " << tq.lane(l) << ")";
+    }
+  }
+  EXPECT_EQ(bad, 0);
+}
+
 }  // namespace
 
 TEST(ContactTable, BuildsForAnyPlasticityIndex) { table_builds_for_any_plasticity_index(); }
@@ -281,3 +330,4 @@ TEST(ContactTable, DeepInterferenceAsymptote) { deep_interference_asymptote(); }
 TEST(ContactTable, ExtremeInputs) { extreme_inputs(); }
 TEST(ContactTable, SpacingFollowsAccuracy) { spacing_follows_accuracy(); }
 TEST(ContactTable, BadInputAndOff) { bad_input_and_off(); }
+TEST(ContactTable, LookupArithmetic) { lookup_arithmetic(); }
