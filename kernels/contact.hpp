@@ -150,17 +150,24 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_table_lanes(const CoefView& coef, const
   ga = interleave_odd(ac, bd);
 }
 
-/// (G_p(h), G_a(h)) from the table, for h_lo <= h < h_hi.
-template <class CoefView>
-KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table(const CoefView& coef,
-                                                     const ContactTableParams& p, double h) {
+/// The table interval k of h_lo <= h < h_hi and the fraction of h in it (split_whole).
+KOKKOS_FORCEINLINE_FUNCTION double contact_interval(const ContactTableParams& p, const double h,
+                                                    long& k) {
   const double u = h - p.h_lo;
-  long k;
   double tau = split_whole(u, p.inv_dh, k);
   if (k >= p.n_intervals) {  // h just below h_hi, x rounded up to n_intervals
     k = p.n_intervals - 1;
     tau = fused_mul_add(u, p.inv_dh, -static_cast<double>(k));
   }
+  return tau;
+}
+
+/// (G_p(h), G_a(h)) from the table, for h_lo <= h < h_hi.
+template <class CoefView>
+KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table(const CoefView& coef,
+                                                     const ContactTableParams& p, double h) {
+  long k;
+  const double tau = contact_interval(p, h, k);
   return contact_table_interval(coef, k, tau);
 }
 
@@ -193,13 +200,8 @@ KOKKOS_INLINE_FUNCTION double contact_pressure_integral(const CoefView& coef,
     contact_asymptote(p, h, gp, ga);
     return gp;
   }
-  const double u = h - p.h_lo;
   long k;
-  double tau = split_whole(u, p.inv_dh, k);
-  if (k >= p.n_intervals) {  // as in contact_table
-    k = p.n_intervals - 1;
-    tau = fused_mul_add(u, p.inv_dh, -static_cast<double>(k));
-  }
+  const double tau = contact_interval(p, h, k);
   const long b = kContactCoefPerInterval * k;
   // the first lane of contact_table_interval, operation for operation
   return fused_mul_add(tau * tau, fused_mul_add(tau, coef(b + 6), coef(b + 4)),
