@@ -429,6 +429,16 @@ struct DoubleQuad {
   static constexpr int lanes = 4;
   KOKKOS_FORCEINLINE_FUNCTION double lane(const int l) const { return v[l]; }
 };
+/// (a, a, a, a).
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad quad_of(const double a) {
+  DoubleQuad r;
+#ifdef LIFTOFF_VECTOR_QUAD
+  r.v = DoubleQuad::Vec{a, a, a, a};
+#else
+  for (int l = 0; l < 4; ++l) r.v[l] = a;
+#endif
+  return r;
+}
 /// (p[0], p[1], p[2], p[3]) (any alignment).
 KOKKOS_FORCEINLINE_FUNCTION DoubleQuad load_quad(const double* p) {
   DoubleQuad r;
@@ -564,10 +574,8 @@ KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole(const DoubleQuad& u, const Do
   DoubleQuad tau;
 #ifdef LIFTOFF_VECTOR_QUAD
   typedef long long Bits __attribute__((vector_size(32)));
-  DoubleQuad magic, half;
-  magic.v = DoubleQuad::Vec{kWholeMagic, kWholeMagic, kWholeMagic, kWholeMagic};
-  half.v = DoubleQuad::Vec{-0.5, -0.5, -0.5, -0.5};
-  const DoubleQuad t = fused_mul_add(u, s, half) + magic;
+  const DoubleQuad magic = quad_of(kWholeMagic);
+  const DoubleQuad t = fused_mul_add(u, s, quad_of(-0.5)) + magic;
   const Bits bits = reinterpret_cast<Bits>(t.v);
   for (int l = 0; l < 4; ++l) k[l] = static_cast<long>(static_cast<std::uint32_t>(bits[l]));
   tau = fused_mul_add(u, s, magic - t);
@@ -600,13 +608,7 @@ KOKKOS_FORCEINLINE_FUNCTION T lanes_of(double a) {
   if constexpr (std::is_same<T, double>::value) {
     return a;
   } else if constexpr (std::is_same<T, DoubleQuad>::value) {
-    DoubleQuad r;
-#ifdef LIFTOFF_VECTOR_QUAD
-    r.v = DoubleQuad::Vec{a, a, a, a};
-#else
-    for (int l = 0; l < 4; ++l) r.v[l] = a;
-#endif
-    return r;
+    return quad_of(a);
   } else {
     return splat(a);
   }
