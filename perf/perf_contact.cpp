@@ -93,7 +93,7 @@ struct QuadratureError {
 struct Result {
   int n;
   int cells_in_contact;
-  double table_s, field_s, quad_s, copy_s;
+  double table_s, table_store_s, field_s, quad_s, copy_s;
   double quad_err;
   int panels;
 };
@@ -156,6 +156,10 @@ Result run(const AsperityContact& model, int n, const Contact& c, bool all_in_co
   ContactForces f{};
   r.table_s = time_it(reps, [&] {
     f = model.evaluate(spacing, cx, cy, wx, wy, 0.5 * L, 0.5 * W, 0.2e-3, 0.1, 0.2);
+  });
+  // the same with the per-cell pressure stored as well (the take-off's snapshot steps)
+  r.table_store_s = time_it(reps, [&] {
+    model.evaluate(spacing, cx, cy, wx, wy, 0.5 * L, 0.5 * W, 0.2e-3, 0.1, 0.2, pressure);
   });
   View2D none;
   r.field_s = time_it(reps, [&] { model.pressure_field(spacing, pressure, none); });
@@ -229,11 +233,13 @@ int main(int argc, char** argv) {
       for (bool all : {true, false}) {
         const Result r = run(model, n, c, all);
         const double cells = double(n) * n;
-        std::printf("  %4d^2 %s (%.1f%% of cells in contact) cells/s: table+reduce %.3e (%.3f ms), "
-                    "pressure field %.3e, copy %.3e, quadrature %.3e (%d panels x 8 points, err %.1e)\n",
-                    n, all ? "all-in-table" : "take-off-like", 100.0 * r.cells_in_contact / cells,
-                    cells / r.table_s, 1e3 * r.table_s, cells / r.field_s, cells / r.copy_s,
-                    cells / r.quad_s, r.panels, r.quad_err);
+        std::printf(
+            "  %4d^2 %s (%.1f%% of cells in contact) cells/s: table+reduce %.3e (%.3f ms), "
+            "pressure field %.3e, copy %.3e, quadrature %.3e (%d panels x 8 points, err %.1e), "
+            "table+reduce+store %.3e\n",
+            n, all ? "all-in-table" : "take-off-like", 100.0 * r.cells_in_contact / cells,
+            cells / r.table_s, 1e3 * r.table_s, cells / r.field_s, cells / r.copy_s,
+            cells / r.quad_s, r.panels, r.quad_err, cells / r.table_store_s);
         const double speedup = r.quad_s / r.table_s, vs_copy = r.table_s / r.copy_s;
         std::printf("  %4d^2 %s: table+reduce %.0fx faster than quadrature (target >= 100x: %s); "
                     "table+reduce / copy time %.2f (target <= 3: %s); pressure field / copy %.2f\n",
