@@ -108,13 +108,16 @@ template <class CoefView>
 KOKKOS_FORCEINLINE_FUNCTION DoublePair contact_table_interval(const CoefView& coef, const long k,
                                                               const double tau_in) {
   const DoublePair tau = splat(tau_in);
-  const double* c = coef.data() + kContactCoefPerInterval * k;  // 16-byte aligned (set-up checks)
-  // Estrin's split (c0 + c1 t) + t^2 (c2 + c3 t): one multiply more than Horner's rule, half
-  // its dependency chain (the reduction's pair path is bound by that latency); three fused
-  // multiply-adds where the target has them (kernels/types.hpp, fused_mul_add)
-  return fused_mul_add(tau * tau,
-                       fused_mul_add(tau, load_pair_aligned(c + 6), load_pair_aligned(c + 4)),
-                       fused_mul_add(tau, load_pair_aligned(c + 2), load_pair_aligned(c)));
+  const double* c = coef.data() + kContactCoefPerInterval * k;  // 32-byte aligned (set-up checks)
+  // Horner's rule c0 + t (c1 + t (c2 + t c3)): three fused multiply-adds where the target has
+  // them (kernels/types.hpp, fused_mul_add). Estrin's split (c0 + c1 t) + t^2 (c2 + c3 t) halves
+  // the dependency chain for one multiply more; the reduction keeps enough independent cells in
+  // flight that the multiply costs more than the latency (perf/RESULTS.md).
+  return fused_mul_add(
+      tau,
+      fused_mul_add(tau, fused_mul_add(tau, load_pair_aligned(c + 6), load_pair_aligned(c + 4)),
+                    load_pair_aligned(c + 2)),
+      load_pair_aligned(c));
 }
 
 /// G_p and G_a of two or four cells at once, on table intervals k[l] at fractions tau: each lane
@@ -129,21 +132,21 @@ KOKKOS_FORCEINLINE_FUNCTION void contact_table_lanes(const CoefView& coef, const
   ga = second_lanes(g0, g1);
 }
 /// Four cells A, B, C, D: (pA, aA, pC, aC) evaluated from coefficient pairs joined from the
-/// intervals of A and C, (pB, aB, pD, aD) from those of B and D, then one interleave each way
-/// gives (pA, pB, pC, pD) and (aA, aB, aC, aD): eight loads, eight joins and four shuffles
-/// besides the arithmetic, where a 4 x 8 transpose of the coefficients would take sixteen.
+/// intervals of A and C (join_blocks_aligned), (pB, aB, pD, aD) from those of B and D, then one
+/// interleave each way gives (pA, pB, pC, pD) and (aA, aB, aC, aD): eight 32-byte loads, eight
+/// joins and four shuffles besides the arithmetic, where a 4 x 8 transpose of the coefficients
+/// would take sixteen.
 template <class CoefView>
 KOKKOS_FORCEINLINE_FUNCTION void contact_table_lanes(const CoefView& coef, const long* k,
                                                      const DoubleQuad tau, DoubleQuad& gp,
                                                      DoubleQuad& ga) {
-  const double* const c = coef.data();  // 16-byte aligned (set-up checks)
+  const double* const c = coef.data();  // 32-byte aligned (set-up checks)
   const double *ca = c + kContactCoefPerInterval * k[0], *cb = c + kContactCoefPerInterval * k[1],
                *cc = c + kContactCoefPerInterval * k[2], *cd = c + kContactCoefPerInterval * k[3];
   auto cubic = [](const double* lo, const double* hi, const DoubleQuad t) {
-    return fused_mul_add(
-        t * t,
-        fused_mul_add(t, join_pairs_aligned(lo + 6, hi + 6), join_pairs_aligned(lo + 4, hi + 4)),
-        fused_mul_add(t, join_pairs_aligned(lo + 2, hi + 2), join_pairs_aligned(lo, hi)));
+    DoubleQuad q[4];
+    join_blocks_aligned(lo, hi, q);
+    return fused_mul_add(t, fused_mul_add(t, fused_mul_add(t, q[3], q[2]), q[1]), q[0]);
   };
   const DoubleQuad ac = cubic(ca, cc, duplicate_even(tau)), bd = cubic(cb, cd, duplicate_odd(tau));
   gp = interleave_even(ac, bd);
@@ -204,8 +207,8 @@ KOKKOS_INLINE_FUNCTION double contact_pressure_integral(const CoefView& coef,
   const double tau = contact_interval(p, h, k);
   const long b = kContactCoefPerInterval * k;
   // the first lane of contact_table_interval, operation for operation
-  return fused_mul_add(tau * tau, fused_mul_add(tau, coef(b + 6), coef(b + 4)),
-                       fused_mul_add(tau, coef(b + 2), coef(b)));
+  return fused_mul_add(
+      tau, fused_mul_add(tau, fused_mul_add(tau, coef(b + 6), coef(b + 4)), coef(b + 2)), coef(b));
 }
 
 /// Scales from the nondimensional integrals to SI: p_c = pressure_scale G_p, A_r/A = area_scale

@@ -472,6 +472,27 @@ KOKKOS_FORCEINLINE_FUNCTION DoubleQuad join_pairs_aligned(const double* lo, cons
 #endif
   return r;
 }
+/// q[m] = (lo[2m], lo[2m + 1], hi[2m], hi[2m + 1]) for m = 0 .. 3, from two blocks of eight
+/// doubles at 32-byte aligned addresses (the caller guarantees it): the four join_pairs_aligned(lo
+/// + 2m, hi + 2m) from four 32-byte loads and four shuffles across the 128-bit halves instead of
+/// eight 16-byte loads. The same values either way; on x86 the vector loads are the scarcer slots
+/// (two per cycle), so half as many of them pay for the shuffles.
+KOKKOS_FORCEINLINE_FUNCTION void join_blocks_aligned(const double* lo, const double* hi,
+                                                     DoubleQuad q[4]) {
+#ifdef LIFTOFF_VECTOR_QUAD
+  const DoubleQuad::Vec* const a =
+      static_cast<const DoubleQuad::Vec*>(__builtin_assume_aligned(lo, 32));
+  const DoubleQuad::Vec* const b =
+      static_cast<const DoubleQuad::Vec*>(__builtin_assume_aligned(hi, 32));
+  const DoubleQuad::Vec a0 = a[0], a1 = a[1], b0 = b[0], b1 = b[1];
+  q[0].v = __builtin_shufflevector(a0, b0, 0, 1, 4, 5);
+  q[1].v = __builtin_shufflevector(a0, b0, 2, 3, 6, 7);
+  q[2].v = __builtin_shufflevector(a1, b1, 0, 1, 4, 5);
+  q[3].v = __builtin_shufflevector(a1, b1, 2, 3, 6, 7);
+#else
+  for (int m = 0; m < 4; ++m) q[m] = join_pairs_aligned(lo + 2 * m, hi + 2 * m);
+#endif
+}
 /// Odd = 0: (a0, b0, a2, b2); Odd = 1: (a1, b1, a3, b3): unpcklpd / unpckhpd in each 128-bit
 /// half.
 template <int Odd>

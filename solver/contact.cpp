@@ -295,10 +295,11 @@ void AsperityContact::build_table() {
   for (size_t i = 0; i < coef.size(); ++i) coef_host_(i) = coef[i];
   Kokkos::deep_copy(dev, coef_host_);
   coef_ = dev;
-  // contact_table_interval loads coefficient pairs as aligned 16-byte vectors
-  LIFTOFF_REQUIRE(reinterpret_cast<std::uintptr_t>(coef_.data()) % 16 == 0 &&
-                      reinterpret_cast<std::uintptr_t>(coef_host_.data()) % 16 == 0,
-                  "contact table: storage is not 16-byte aligned");
+  // the lookups load an interval's coefficients as aligned 16- and 32-byte vectors
+  // (contact_table_interval, join_blocks_aligned); Kokkos allocates on 64-byte boundaries
+  LIFTOFF_REQUIRE(reinterpret_cast<std::uintptr_t>(coef_.data()) % 32 == 0 &&
+                      reinterpret_cast<std::uintptr_t>(coef_host_.data()) % 32 == 0,
+                  "contact table: storage is not 32-byte aligned");
 }
 
 void AsperityContact::integrals_host(double h, double& gp, double& ga) const {

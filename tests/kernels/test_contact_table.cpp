@@ -277,7 +277,7 @@ void table_builds_for_any_plasticity_index() {
 // with e = 2^-30 is -2^-60 exactly, and 0 when the product is rounded first. split_whole(u, s)
 // gives the interval k = floor(u s) (or the next whole number either way within an ulp of one)
 // with tau = u s - k to an ulp of u s, the same bits in every lane form, for u s from 0 to past
-// the table's size.
+// the table's size. join_blocks_aligned gives join_pairs_aligned's lanes.
 void lookup_arithmetic() {
   const double e = std::ldexp(1.0, -30), a = 1.0 + e, b = 1.0 - e;
   const double want = kFusedMultiplyAdd ? -std::ldexp(1.0, -60) : 0.0;
@@ -318,6 +318,19 @@ void lookup_arithmetic() {
     }
   }
   EXPECT_EQ(bad, 0);
+
+  // join_blocks_aligned: lane pairs m of two 8-double blocks, as join_pairs_aligned gives them
+  alignas(32) double blocks[16];
+  for (int i = 0; i < 16; ++i) blocks[i] = 1.0 + i;
+  DoubleQuad q[4];
+  join_blocks_aligned(blocks, blocks + 8, q);
+  for (int m = 0; m < 4; ++m) {
+    const DoubleQuad r = join_pairs_aligned(blocks + 2 * m, blocks + 8 + 2 * m);
+    for (int l = 0; l < 4; ++l) {
+      EXPECT_EQ(q[m].lane(l), blocks[(l < 2 ? 0 : 8) + 2 * m + l % 2]) << m << " " << l;
+      EXPECT_EQ(r.lane(l), q[m].lane(l)) << m << " " << l;
+    }
+  }
 }
 
 }  // namespace
