@@ -256,6 +256,11 @@ struct ContactPressureFunctor {
   }
 };
 
+/// Steps of W cells per chunk of ContactReduceFunctor's two-phase row loop on the host. On a
+/// device a row is one thread's work and the chunk's buffers would sit in local memory: one step
+/// per chunk there, which leaves the two-phase path out.
+constexpr int kContactChunkSteps = kHostMemory ? 16 : 1;
+
 /// Sums gathered by ContactReduceFunctor (one small struct comes back to the host).
 struct ContactSums {
   double force_N = 0.0;          ///< sum p dA
@@ -289,19 +294,21 @@ struct ContactReduceFunctor {
   ContactScales s;
   double x_g_m = 0.0, y_g_m = 0.0;
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int i, value_type& sum) const {
-    // A local copy: its View pointers stay in registers across the row (the pressure stores
-    // cannot reach them), instead of being reloaded per cell.
-    const ContactReduceFunctor g = *this;
-    g.row(i, sum);
-  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, value_type& sum) const { row(i, sum); }
 
   /// Row i, W = 2 or 4 cells (j .. j + W - 1) per step, lane l summing the cells j = l mod W.
   /// A step inside the table (the cells that matter) takes one range test, W lookups and the
-  /// sums as lane operations; a step above it only the tests for NaN and +inf (a table cell's
-  /// separation is finite, one below the table can only be -inf). Other steps and the last
-  /// ny mod W cells go cell by cell. Cells below the table (deep interference, h < h_lo) take a
-  /// second pass over the row, only where the row has one, so that the main loop stays small.
+  /// sums as lane operations (the fast path); a step above it only the tests for NaN and +inf (a
+  /// table cell's separation is finite, one below the table can only be -inf); other steps go
+  /// cell by cell. Where a chunk of kContactChunkSteps steps starts inside the table, its
+  /// intervals and fractions are computed and stored first, and if every cell passed the fast
+  /// path's test the lookups follow from the stored values: the coefficient loads of one step then
+  /// do not wait on arithmetic of the same step, and the indices come from memory instead of
+  /// vector-to-integer moves. Otherwise the chunk goes step by step. The last ny mod W cells take
+  /// one more step over the row's last W cells, with the lanes already done weighted zero. Cells
+  /// below the table (deep interference, h < h_lo) take a second pass over the row, only where
+  /// the row has one, so that the main loop stays small. Every path does the same operations per
+  /// cell, so the pressure bits do not depend on the path.
   KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
     typedef Lanes V;
     constexpr int W = V::lanes;
@@ -359,39 +366,91 @@ struct ContactReduceFunctor {
             v_scale = lanes_of<V>(s.pressure_scale_Pa);
     const double* const wy_row = width_y_m.data();
     const double* const cy_row = centre_y_m.data();
-    // The fast path's cells are counted as W per step, from the steps that took another path
-    // (the general path counts its cells in n_sum): the fast path then keeps no count of its own.
-    long other_steps = 0;
+    // the fast path's test: all W cells inside the table, where its cubics are positive (then
+    // all of them are in contact)
+    auto fast = [&](const V h) { return all_less(lane_fabs(h - v_mid), v_half); };
+    // the fast path's lookups and sums for cells j .. j + W - 1 on intervals k at fractions tau,
+    // with their widths wy (zero in a lane leaves its cell out of the sums)
+    auto add_fast = [&](const int j, const long* k, const V tau, const V d, const V wy) {
+      V gp, ga;
+      contact_table_lanes(coef, k, tau, gp, ga);
+      if (WritePressure) store_pressure(i, j, v_scale * gp);
+      const V fw = gp * wy;
+      f_sum = f_sum + fw;
+      a_sum = fused_mul_add(ga, wy, a_sum);
+      y_sum = fused_mul_add(fw, v_y_g - load_lanes<V>(cy_row + j), y_sum);
+      d_sum = fused_mul_add(fw, d, d_sum);
+    };
+    // The fast path's cells are counted from the steps that took another path (the general path
+    // counts its cells in n_sum): the fast path then keeps no count of its own.
+    long other_steps = 0, tail_fast_cells = 0;
+    constexpr int S = kContactChunkSteps, C = S * W;
     int j = 0;
-    for (; j + W <= ny; j += W) {
-      const V d = spacing_lanes(i, j);
-      const V h = d * v_inv_sigma;
-      if (all_less(lane_fabs(h - v_mid), v_half)) {
-        // all inside the table, where its cubics are positive: all W cells are in contact
-        long k[W];
-        const V tau = split_whole(h - v_h_lo, v_inv_dh, k);
-        V gp, ga;
-        contact_table_lanes(coef, k, tau, gp, ga);
-        if (WritePressure) store_pressure(i, j, v_scale * gp);
-        const V wy = load_lanes<V>(wy_row + j);
-        const V fw = gp * wy;
-        f_sum = f_sum + fw;
-        a_sum = fused_mul_add(ga, wy, a_sum);
-        y_sum = fused_mul_add(fw, v_y_g - load_lanes<V>(cy_row + j), y_sum);
-        d_sum = fused_mul_add(fw, d, d_sum);
-      } else if (all_less_equal(v_h_hi, h) && all_less_equal(d, v_finite)) {
-        if (WritePressure) store_pressure(i, j, zero);
-        ++other_steps;
-      } else {
-        ++other_steps;
-        // (the spacings are read again: d need not stay live across the fast path)
-        double gp[W], ga[W];
-        for (int l = 0; l < W; ++l) cell(j + l, spacing_m(i, j + l), gp[l], ga[l]);
-        add(load_lanes<V>(gp), load_lanes<V>(ga), spacing_lanes(i, j), load_lanes<V>(wy_row + j),
-            load_lanes<V>(cy_row + j));
+    while (j + W <= ny) {
+      // A chunk of S steps whose cells all take the fast path goes in two phases: the intervals
+      // and fractions of all its cells first, then the lookups. The second phase's loads of the
+      // coefficients then wait on nothing computed in the same step.
+      if (S > 1 && j + C <= ny && fast(spacing_lanes(i, j) * v_inv_sigma)) {
+        long kb[C];
+        double tb[C];
+        V all_fast = lanes_of<V>(1.0);  // a lane stays 1 while the test holds in it, else 0
+        for (int m = 0; m < S; ++m) {
+          const V h = spacing_lanes(i, j + m * W) * v_inv_sigma;
+          all_fast = select_greater(v_half, lane_fabs(h - v_mid), all_fast, zero);
+          store_lanes(tb + m * W, split_whole_store(h - v_h_lo, v_inv_dh, kb + m * W));
+        }
+        if (all_less(zero, all_fast)) {
+          for (int m = 0; m < S; ++m, j += W)
+            add_fast(j, kb + m * W, load_lanes<V>(tb + m * W), spacing_lanes(i, j),
+                     load_lanes<V>(wy_row + j));
+          continue;
+        }
+      }
+      // else step by step to the chunk's end
+      const int j_end = j + C <= ny ? j + C : ny - ny % W;
+      for (; j < j_end; j += W) {
+        const V d = spacing_lanes(i, j);
+        const V h = d * v_inv_sigma;
+        if (fast(h)) {
+          long k[W];
+          const V tau = split_whole(h - v_h_lo, v_inv_dh, k);
+          add_fast(j, k, tau, d, load_lanes<V>(wy_row + j));
+        } else if (all_less_equal(v_h_hi, h) && all_less_equal(d, v_finite)) {
+          if (WritePressure) store_pressure(i, j, zero);
+          ++other_steps;
+        } else {
+          ++other_steps;
+          // (the spacings are read again: d need not stay live across the fast path)
+          double gp[W], ga[W];
+          for (int l = 0; l < W; ++l) cell(j + l, spacing_m(i, j + l), gp[l], ga[l]);
+          add(load_lanes<V>(gp), load_lanes<V>(ga), spacing_lanes(i, j), load_lanes<V>(wy_row + j),
+              load_lanes<V>(cy_row + j));
+        }
       }
     }
-    for (; j < ny; ++j) {  // the last ny mod W cells, in lane 0
+    // The last ny mod W cells: a step over the row's last W cells, the lanes of the cells done
+    // above weighted zero (their pressure is stored again, the same bits); cell by cell where
+    // that step takes neither the fast path nor the one above the table, or the row is shorter
+    // than W.
+    const int rem = ny - j;
+    if (rem > 0 && ny >= W) {
+      const int jt = ny - W;
+      const V d = spacing_lanes(i, jt);
+      const V h = d * v_inv_sigma;
+      if (fast(h)) {
+        double on[W];
+        for (int l = 0; l < W; ++l) on[l] = l < W - rem ? 0.0 : 1.0;
+        long k[W];
+        const V tau = split_whole(h - v_h_lo, v_inv_dh, k);
+        add_fast(jt, k, tau, d, load_lanes<V>(wy_row + jt) * load_lanes<V>(on));
+        tail_fast_cells = rem;
+        j = ny;
+      } else if (all_less_equal(v_h_hi, h) && all_less_equal(d, v_finite)) {
+        if (WritePressure) store_pressure(i, jt, zero);
+        j = ny;
+      }
+    }
+    for (; j < ny; ++j) {  // in lane 0
       const double d = spacing_m(i, j);
       double gp, ga;
       cell(j, d, gp, ga);
@@ -415,7 +474,7 @@ struct ContactReduceFunctor {
     sum.roll_moment_Nm += sx * lane_sum(y_sum);
     sum.force_spacing_Nm += sx * lane_sum(d_sum);
     sum.real_area_m2 += s.area_scale * width_x_m(i) * lane_sum(a_sum);
-    const long fast_cells = W * (ny / W - other_steps);
+    const long fast_cells = W * (ny / W - other_steps) + tail_fast_cells;
     sum.cells_in_contact += fast_cells + static_cast<long>(lane_sum(n_sum));
     sum.bad_cells += bad;
   }

@@ -589,21 +589,51 @@ KOKKOS_FORCEINLINE_FUNCTION bool all_less_equal(const DoubleQuad& a, const Doubl
   return a.v[0] <= b.v[0] && a.v[1] <= b.v[1] && a.v[2] <= b.v[2] && a.v[3] <= b.v[3];
 #endif
 }
+#ifdef LIFTOFF_VECTOR_QUAD
+/// The quad split_whole's arithmetic: the fractions, and the bits of 1.5 * 2^52 + k per lane.
+typedef long long QuadBits __attribute__((vector_size(32)));
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole_bits(const DoubleQuad& u, const DoubleQuad& s,
+                                                        QuadBits& bits) {
+  const DoubleQuad magic = quad_of(kWholeMagic);
+  const DoubleQuad t = fused_mul_add(u, s, quad_of(-0.5)) + magic;
+  bits = reinterpret_cast<QuadBits>(t.v);
+  return fused_mul_add(u, s, magic - t);
+}
+#endif
 /// The quad version: k[0 .. 3] and the fractions.
 KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole(const DoubleQuad& u, const DoubleQuad& s,
                                                    long* k) {
-  DoubleQuad tau;
 #ifdef LIFTOFF_VECTOR_QUAD
-  typedef long long Bits __attribute__((vector_size(32)));
-  const DoubleQuad magic = quad_of(kWholeMagic);
-  const DoubleQuad t = fused_mul_add(u, s, quad_of(-0.5)) + magic;
-  const Bits bits = reinterpret_cast<Bits>(t.v);
+  QuadBits bits;
+  const DoubleQuad tau = split_whole_bits(u, s, bits);
   for (int l = 0; l < 4; ++l) k[l] = static_cast<long>(static_cast<std::uint32_t>(bits[l]));
-  tau = fused_mul_add(u, s, magic - t);
 #else
+  DoubleQuad tau;
   for (int l = 0; l < 4; ++l) tau.v[l] = split_whole(u.v[l], s.v[l], k[l]);
 #endif
   return tau;
+}
+/// split_whole with the k written to memory by one vector store, for code that reads them back
+/// later (ContactReduceFunctor's two-phase chunks), not in the next instructions: a load right
+/// after a vector store waits for it (store forwarding), which costs more than moving the lanes
+/// to integer registers one by one. The same k and fractions.
+KOKKOS_FORCEINLINE_FUNCTION DoubleQuad split_whole_store(const DoubleQuad& u, const DoubleQuad& s,
+                                                         long* k) {
+#ifdef LIFTOFF_VECTOR_QUAD
+  static_assert(sizeof(long) == sizeof(long long), "split_whole_store stores 64-bit lanes");
+  QuadBits bits;
+  const DoubleQuad tau = split_whole_bits(u, s, bits);
+  const long long low = 0xffffffffLL;  // k < 2^31: the low word of the bits
+  bits &= QuadBits{low, low, low, low};
+  __builtin_memcpy(k, &bits, sizeof bits);
+  return tau;
+#else
+  return split_whole(u, s, k);
+#endif
+}
+KOKKOS_FORCEINLINE_FUNCTION DoublePair split_whole_store(const DoublePair& u, const DoublePair& s,
+                                                         long* k) {
+  return split_whole(u, s, k);
 }
 
 /// Code written once for DoublePair and DoubleQuad (V, V::lanes lanes): loads and stores of

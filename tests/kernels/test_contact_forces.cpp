@@ -1,6 +1,7 @@
 // Contact force, moments, friction and real area over a slider's control volumes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -231,8 +232,11 @@ void mixed_rows_with_deep_interference() {
 
 // The row loop's two widths, two and four cells per step (ContactReduceFunctor's Lanes; the
 // build uses one of them, kernels/types.hpp kWideHostVectors), run here side by side on rows that
-// take every branch (deep, fast path, mixed steps, above the table) with every remainder ny mod 4:
-// the same pressure bits, the same count, sums equal to 1e-14 (only their order differs).
+// take every branch: deep, the fast path in two-phase chunks and step by step, mixed steps, above
+// the table, chunks that start inside the table and then fail the test in their first, middle or
+// last step, and every remainder ny mod 4 with its last step fast, above the table or mixed. Both
+// give the pressure bits of m.pressure_Pa cell by cell and the same count, and their sums equal
+// those of a cell-by-cell loop here to 1e-13 (only the order of the additions differs).
 template <class Lanes>
 ContactSums reduce_with(const AsperityContact& m, const View2D& s, const Axis& x, const Axis& y,
                         const View2D& p) {
@@ -254,42 +258,62 @@ ContactSums reduce_with(const AsperityContact& m, const View2D& s, const Axis& x
   return sums;
 }
 void two_and_four_cells_per_step() {
-  for (double w : {0.1, 1.0, 1e6, -1.0})
-    for (int ny : {61, 62, 63, 64}) {
-      const Contact c = w > 0 ? ref::ceb_case(w) : ref::gw_case();
-      const AsperityContact m(c);
+  constexpr int nx = 14;
+  for (double w : {0.1, 1.0, 1e6, -1.0}) {
+    const Contact c = w > 0 ? ref::ceb_case(w) : ref::gw_case();
+    const AsperityContact m(c);
+    for (int ny : {2, 3, 5, 61, 62, 63, 64, 129, 130, 131, 132, 197}) {
       const double sig = c.sigma_m, lo = m.table_params().h_lo, hi = m.table_params().h_hi;
-      const Axis x = make_axis(9, L), y = make_axis(ny, W);
+      const Axis x = make_axis(nx, L), y = make_axis(ny, W);
       // rows 0-2 span everything from below the table to above it; rows 3-5 lie inside the
-      // table (the fast path in every step); rows 6-8 alternate inside / above it cell by cell
+      // table (the fast path in every step); rows 6-8 alternate inside / above it cell by cell;
+      // rows 9-13 lie inside it but for one cell above it: in the middle of the row (9, 10),
+      // the last cell (11), the first (12), the first of the last four (13)
       const View2D s = make_spacing(x, y, [&](double xx, double yy) {
-        const int i = static_cast<int>(xx / L * 8.0 + 0.5),
+        const int i = static_cast<int>(xx / L * (nx - 1) + 0.5),
                   j = static_cast<int>(yy / W * (ny - 1) + 0.5);
         if (i < 3) return sig * ((lo - 2.0) + (hi - lo + 4.0) * yy / W + 0.3 * xx / L);
         if (i < 6) return sig * (-2.0 + 6.0 * yy / W + 0.1 * i);
-        return sig * (j % 3 == 0 ? hi + 1.0 : 0.5 + 0.01 * j);
+        if (i < 9) return sig * (j % 3 == 0 ? hi + 1.0 : 0.5 + 0.01 * j);
+        const int out = i < 11    ? (37 * i) % ny
+                        : i == 11 ? ny - 1
+                        : i == 12 ? 0
+                                  : std::max(ny - 4, 0);
+        return sig * (j == out ? hi + 1.0 : -2.0 + 6.0 * yy / W + 0.1 * (i - 9));
       });
-      View2D p2("p2", 9, ny), p4("p4", 9, ny);
+      View2D p2("p2", nx, ny), p4("p4", nx, ny);
       const ContactSums a = reduce_with<DoublePair>(m, s, x, y, p2);
       const ContactSums b = reduce_with<DoubleQuad>(m, s, x, y, p4);
       auto h2 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p2);
       auto h4 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p4);
       auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s);
-      for (int i = 0; i < 9; ++i)
+      ContactSums r;  // cell by cell
+      const double xg = 0.4 * L, yg = 0.6 * W;
+      for (int i = 0; i < nx; ++i)
         for (int j = 0; j < ny; ++j) {
+          const double d = hs(i, j), pc = m.pressure_Pa(d), dA = x.w[i] * y.w[j];
           ASSERT_EQ(h2(i, j), h4(i, j)) << w << " " << ny << " " << i << " " << j;
-          ASSERT_EQ(h2(i, j), m.pressure_Pa(hs(i, j))) << w << " " << ny << " " << i << " " << j;
+          ASSERT_EQ(h2(i, j), pc) << w << " " << ny << " " << i << " " << j;
+          r.force_N += pc * dA;
+          r.pitch_moment_Nm += pc * dA * (xg - x.c[i]);
+          r.roll_moment_Nm += pc * dA * (yg - y.c[j]);
+          r.force_spacing_Nm += pc * dA * d;
+          r.real_area_m2 += m.area_fraction(d) * dA;
+          r.cells_in_contact += pc > 0.0;
         }
-      ASSERT_GT(a.force_N, 0.0);
-      EXPECT_EQ(a.cells_in_contact, b.cells_in_contact);
-      EXPECT_EQ(a.bad_cells, 0);
-      EXPECT_EQ(b.bad_cells, 0);
-      EXPECT_NEAR(a.force_N, b.force_N, 1e-14 * a.force_N);
-      EXPECT_NEAR(a.pitch_moment_Nm, b.pitch_moment_Nm, 1e-14 * a.force_N * L);
-      EXPECT_NEAR(a.roll_moment_Nm, b.roll_moment_Nm, 1e-14 * a.force_N * W);
-      EXPECT_NEAR(a.force_spacing_Nm, b.force_spacing_Nm, 1e-14 * a.force_N * 20.0 * sig);
-      EXPECT_NEAR(a.real_area_m2, b.real_area_m2, 1e-14 * a.real_area_m2);
+      ASSERT_GT(r.force_N, 0.0);
+      for (const ContactSums& e : {a, b}) {
+        EXPECT_EQ(e.cells_in_contact, r.cells_in_contact) << w << " " << ny;
+        EXPECT_EQ(e.bad_cells, 0);
+        EXPECT_NEAR(e.force_N, r.force_N, 1e-13 * r.force_N) << w << " " << ny;
+        EXPECT_NEAR(e.pitch_moment_Nm, r.pitch_moment_Nm, 1e-13 * r.force_N * L) << w << " " << ny;
+        EXPECT_NEAR(e.roll_moment_Nm, r.roll_moment_Nm, 1e-13 * r.force_N * W) << w << " " << ny;
+        EXPECT_NEAR(e.force_spacing_Nm, r.force_spacing_Nm, 1e-13 * r.force_N * 20.0 * sig)
+            << w << " " << ny;
+        EXPECT_NEAR(e.real_area_m2, r.real_area_m2, 1e-13 * r.real_area_m2) << w << " " << ny;
+      }
     }
+  }
 }
 
 // Far above the disk (d > h_hi sigma) nothing is in contact; a non-finite spacing is reported, not summed.

@@ -276,8 +276,8 @@ void table_builds_for_any_plasticity_index() {
 // where kFusedMultiplyAdd says so, in its scalar, pair and quad forms alike: (1 + e)(1 - e) - 1
 // with e = 2^-30 is -2^-60 exactly, and 0 when the product is rounded first. split_whole(u, s)
 // gives the interval k = floor(u s) (or the next whole number either way within an ulp of one)
-// with tau = u s - k to an ulp of u s, the same bits in every lane form, for u s from 0 to past
-// the table's size. join_blocks_aligned gives join_pairs_aligned's lanes.
+// with tau = u s - k to an ulp of u s, the same bits in every lane form and from split_whole_store,
+// for u s from 0 to past the table's size. join_blocks_aligned gives join_pairs_aligned's lanes.
 void lookup_arithmetic() {
   const double e = std::ldexp(1.0, -30), a = 1.0 + e, b = 1.0 - e;
   const double want = kFusedMultiplyAdd ? -std::ldexp(1.0, -60) : 0.0;
@@ -302,6 +302,10 @@ void lookup_arithmetic() {
     const DoublePair ta = split_whole(pair_of(u[0], u[1]), splat(s), k2);
     const DoublePair tb = split_whole(pair_of(u[2], u[3]), splat(s), k2 + 2);
     const DoubleQuad tq = split_whole(load_lanes<DoubleQuad>(u), lanes_of<DoubleQuad>(s), k4);
+    long k5[4];
+    const DoubleQuad ts = split_whole_store(load_lanes<DoubleQuad>(u), lanes_of<DoubleQuad>(s), k5);
+    long k6[2];
+    const DoublePair tp = split_whole_store(pair_of(u[0], u[1]), splat(s), k6);
     const double t2[4] = {ta.first(), ta.second(), tb.first(), tb.second()};
     for (int l = 0; l < 4; ++l) {
       const long double exact = static_cast<long double>(u[l]) * s;  // 64-bit mantissa
@@ -310,7 +314,9 @@ void lookup_arithmetic() {
       const bool k_ok = exact - k1[l] >= -ulp && exact - k1[l] <= 1.0L + ulp;
       const bool t_ok = std::fabs(static_cast<long double>(t1[l]) - (exact - k1[l])) <= ulp &&
                         t1[l] >= -ulp && t1[l] <= 1.0L + ulp;
-      const bool same = k2[l] == k1[l] && k4[l] == k1[l] && t2[l] == t1[l] && tq.lane(l) == t1[l];
+      const bool same = k2[l] == k1[l] && k4[l] == k1[l] && t2[l] == t1[l] && tq.lane(l) == t1[l] &&
+                        k5[l] == k1[l] && ts.lane(l) == t1[l] &&
+                        (l >= 2 || (k6[l] == k1[l] && tp.lane(l) == t1[l]));
       if (!(k_ok && t_ok && same) && ++bad <= 5)
         ADD_FAILURE() << "u s = " << static_cast<double>(exact) << ": k " << k1[l] << " (pair "
                       << k2[l] << ", quad " << k4[l] << "), tau " << t1[l] << " (pair " << t2[l]
