@@ -25,9 +25,9 @@ constexpr int kContactCoefPerInterval = 8;
 
 /// Small fixed parameters of one run's table; they ride in functors by value.
 struct ContactTableParams {
-  double h_lo = 0.0;      ///< lower end of the table (units of sigma)
-  double h_hi = 0.0;      ///< upper end: zero pressure and area at and above
-  double inv_dh = 0.0;    ///< 1 / table spacing
+  double h_lo = 0.0;    ///< lower end of the table (units of sigma)
+  double h_hi = 0.0;    ///< upper end: zero pressure and area at and above
+  double inv_dh = 0.0;  ///< 1 / table spacing
   int n_intervals = 0;
   int greenwood_williamson = 0;  ///< 1: w = infinity (no plastic branch)
   double w = 0.0;                ///< omega_c / sigma (CEB)
@@ -66,14 +66,21 @@ KOKKOS_INLINE_FUNCTION void contact_asymptote(const ContactTableParams& p, doubl
   const double a = -h;
   const double inv_a = 1.0 / a;
   // C(3/2, k), k = 0..8
-  const double c[9] = {1.0,           1.5,           0.375,          -0.0625,       0.0234375,
-                       -0.01171875,   0.0068359375,  -0.00439453125, 0.003021240234375};
+  const double c[9] = {1.0,         1.5,          0.375,          -0.0625,          0.0234375,
+                       -0.01171875, 0.0068359375, -0.00439453125, 0.003021240234375};
   double m[9];
   // Above t = 40 phi(t) t^7 underflows: the truncated moments are the full ones.
   const double t = p.greenwood_williamson ? 0.0 : h + p.w;
   if (p.greenwood_williamson || t > 40.0) {
-    m[0] = 1.0; m[1] = 0.0; m[2] = 1.0; m[3] = 0.0; m[4] = 3.0;
-    m[5] = 0.0; m[6] = 15.0; m[7] = 0.0; m[8] = 105.0;
+    m[0] = 1.0;
+    m[1] = 0.0;
+    m[2] = 1.0;
+    m[3] = 0.0;
+    m[4] = 3.0;
+    m[5] = 0.0;
+    m[6] = 15.0;
+    m[7] = 0.0;
+    m[8] = 105.0;
   } else if (t < -40.0) {  // |t|^7 phi(t) underflows: nothing of the elastic branch is left
     for (int k = 0; k <= 8; ++k) m[k] = 0.0;
   } else {
@@ -219,8 +226,111 @@ struct ContactScales {
   double area_scale = 0.0;         ///< pi eta R sigma
 };
 
+/// The lane type of the contact row loops (contact_row_walk): four cells per step where the host
+/// compiler targets 256-bit vectors, else two.
+using ContactRowLanes = std::conditional<kWideHostVectors, DoubleQuad, DoublePair>::type;
+
+/// Steps of W cells per chunk of contact_row_walk's two-phase loop on the host. On a device a row
+/// is one thread's work and the chunk's buffers would sit in local memory: one step per chunk
+/// there, which leaves the two-phase path out.
+constexpr int kContactChunkSteps = kHostMemory ? 16 : 1;
+
+/// Cells (i, j .. j + V::lanes - 1) of a 2-D View: one load where j runs along memory
+/// (LayoutRight), else one per lane.
+template <class V, class View2>
+KOKKOS_FORCEINLINE_FUNCTION V row_lanes(const View2& v, const int i, const int j) {
+  if constexpr (std::is_same<typename View2::array_layout, Kokkos::LayoutRight>::value) {
+    return load_lanes<V>(&v(i, j));
+  } else {
+    double d[V::lanes];
+    for (int l = 0; l < V::lanes; ++l) d[l] = v(i, j + l);
+    return load_lanes<V>(d);
+  }
+}
+/// v(i, j + l) = lane l of x.
+template <class V, class View2>
+KOKKOS_FORCEINLINE_FUNCTION void store_row_lanes(const View2& v, const int i, const int j,
+                                                 const V x) {
+  if constexpr (std::is_same<typename View2::array_layout, Kokkos::LayoutRight>::value) {
+    store_lanes(&v(i, j), x);
+  } else {
+    for (int l = 0; l < V::lanes; ++l) v(i, j + l) = x.lane(l);
+  }
+}
+
+/// The walk over one grid line shared by ContactPressureFunctor and ContactReduceFunctor: cells
+/// j = 0 .. ny - 1, W = V::lanes per step, spacings load(j) (W lanes, metres). A step whose cells
+/// all lie inside the table where its cubics are positive (|h - pair_mid| < pair_half: then all
+/// of them are in contact) is the fast path: fast(j, k, tau, d, first) gets the cells' intervals k
+/// and fractions tau; any other step goes to other(j, d, h, first), and the cells of a line
+/// shorter than W to cell(j). first is 0 except in the line's last step: the last ny mod W cells
+/// take one more step over the line's last W cells, and its lanes below first are cells already
+/// done (callbacks must not count them twice; storing them again stores the same bits). On the
+/// host, a chunk of kContactChunkSteps steps whose first step passes the test goes in two phases:
+/// the intervals and fractions of all its cells are computed and stored first, the test kept
+/// lane by lane without a branch, and if every cell passed, the lookups follow from the stored
+/// values: the coefficient loads of one step then wait on no arithmetic of the same step, and
+/// the indices come from memory instead of vector-to-integer moves. A chunk that fails goes step
+/// by step. Returns the number of cells that took the fast path (each counted once).
+template <class V, class Load, class Fast, class Other, class Cell>
+KOKKOS_FORCEINLINE_FUNCTION long contact_row_walk(const ContactTableParams& p,
+                                                  const double inv_sigma, const int ny,
+                                                  const Load& load, const Fast& fast,
+                                                  const Other& other, const Cell& cell) {
+  constexpr int W = V::lanes, S = kContactChunkSteps, C = S * W;
+  if (ny < W) {
+    for (int j = 0; j < ny; ++j) cell(j);
+    return 0;
+  }
+  const V zero = lanes_of<V>(0.0), v_inv_sigma = lanes_of<V>(inv_sigma),
+          v_h_lo = lanes_of<V>(p.h_lo), v_inv_dh = lanes_of<V>(p.inv_dh),
+          v_mid = lanes_of<V>(p.pair_mid), v_half = lanes_of<V>(p.pair_half);
+  auto in_range = [&](const V h) { return all_less(lane_fabs(h - v_mid), v_half); };
+  // one step at j from lane first on: the fast path or the other one
+  auto step = [&](const int j, const int first) -> bool {
+    const V d = load(j);
+    const V h = d * v_inv_sigma;
+    if (in_range(h)) {
+      long k[W];
+      const V tau = split_whole(h - v_h_lo, v_inv_dh, k);
+      fast(j, k, tau, d, first);
+      return true;
+    }
+    other(j, d, h, first);
+    return false;
+  };
+  long fast_cells = 0;
+  int j = 0;
+  while (j + W <= ny) {
+    if (S > 1 && j + C <= ny && in_range(load(j) * v_inv_sigma)) {
+      long kb[C];
+      double tb[C];
+      V all_fast = lanes_of<V>(1.0);  // a lane stays 1 while the test holds in it, else 0
+      for (int m = 0; m < S; ++m) {
+        const V h = load(j + m * W) * v_inv_sigma;
+        all_fast = select_greater(v_half, lane_fabs(h - v_mid), all_fast, zero);
+        store_lanes(tb + m * W, split_whole_store(h - v_h_lo, v_inv_dh, kb + m * W));
+      }
+      if (all_less(zero, all_fast)) {
+        for (int m = 0; m < S; ++m, j += W)
+          fast(j, kb + m * W, load_lanes<V>(tb + m * W), load(j), 0);
+        fast_cells += C;
+        continue;
+      }
+    }
+    // else step by step to the chunk's end
+    const int j_end = j + C <= ny ? j + C : ny - ny % W;
+    for (; j < j_end; j += W)
+      if (step(j, 0)) fast_cells += W;
+  }
+  const int rem = ny - j;
+  if (rem > 0 && step(ny - W, W - rem)) fast_cells += rem;
+  return fast_cells;
+}
+
 /// Per-cell fields: contact pressure (Pa) and real-area fraction from the spacing (m).
-/// Works on 1-D (flattened) and 2-D Views through the two operator() overloads.
+/// Works on 1-D (flattened) and 2-D Views through the two operator() overloads, and on 2-D Views
+/// one grid line per work item (Rows) through contact_row_walk.
 template <class SpacingView, class OutView>
 struct ContactPressureFunctor {
   SpacingView spacing_m;
@@ -248,33 +358,46 @@ struct ContactPressureFunctor {
           s.pressure_scale_Pa * contact_pressure_integral(coef, p, spacing_m(i, j) * s.inv_sigma);
     }
   }
-  /// Tag for one grid line per work item (2-D Views): see ContactReduceFunctor.
+  /// Tag for one grid line per work item (2-D Views). A fast step stores its W cells' pressure
+  /// and area from the lane lookups (the same bits as cell by cell), a step above the table W
+  /// zeros; other cells go cell by cell.
   struct Rows {};
   KOKKOS_INLINE_FUNCTION void operator()(Rows, const int i) const {
+    typedef ContactRowLanes V;
+    constexpr int W = V::lanes;
     const int ny = static_cast<int>(spacing_m.extent(1));
-    for (int j = 0; j < ny; ++j) (*this)(i, j);
+    const V zero = lanes_of<V>(0.0), v_h_hi = lanes_of<V>(p.h_hi),
+            v_pressure = lanes_of<V>(s.pressure_scale_Pa), v_area = lanes_of<V>(s.area_scale);
+    auto load = [this, i](const int j) { return row_lanes<V>(spacing_m, i, j); };
+    auto fast = [&](const int j, const long* k, const V tau, const V, const int) {
+      V gp, ga;
+      contact_table_lanes(coef, k, tau, gp, ga);
+      store_row_lanes(pressure_Pa, i, j, v_pressure * gp);
+      if (write_area) store_row_lanes(area_fraction, i, j, v_area * ga);
+    };
+    auto other = [&](const int j, const V, const V h, const int first) {
+      if (all_less_equal(v_h_hi, h)) {  // all above the table (a NaN lane fails the test)
+        store_row_lanes(pressure_Pa, i, j, zero);
+        if (write_area) store_row_lanes(area_fraction, i, j, zero);
+      } else {
+        for (int l = first; l < W; ++l) (*this)(i, j + l);
+      }
+    };
+    auto cell = [&](const int j) { (*this)(i, j); };
+    contact_row_walk<V>(p, s.inv_sigma, ny, load, fast, other, cell);
   }
 };
 
-/// Steps of W cells per chunk of ContactReduceFunctor's two-phase row loop on the host. On a
-/// device a row is one thread's work and the chunk's buffers would sit in local memory: one step
-/// per chunk there, which leaves the two-phase path out.
-constexpr int kContactChunkSteps = kHostMemory ? 16 : 1;
-
 /// Sums gathered by ContactReduceFunctor (one small struct comes back to the host).
 struct ContactSums {
-  double force_N = 0.0;          ///< sum p dA
-  double pitch_moment_Nm = 0.0;  ///< sum p (x_g - x) dA
-  double roll_moment_Nm = 0.0;   ///< sum p (y_g - y) dA
-  double force_spacing_Nm = 0.0; ///< sum p d dA (friction arm correction)
-  double real_area_m2 = 0.0;     ///< sum (A_r/A) dA
-  long cells_in_contact = 0;     ///< cells with p > 0
-  long bad_cells = 0;            ///< cells whose spacing is not finite
+  double force_N = 0.0;           ///< sum p dA
+  double pitch_moment_Nm = 0.0;   ///< sum p (x_g - x) dA
+  double roll_moment_Nm = 0.0;    ///< sum p (y_g - y) dA
+  double force_spacing_Nm = 0.0;  ///< sum p d dA (friction arm correction)
+  double real_area_m2 = 0.0;      ///< sum (A_r/A) dA
+  long cells_in_contact = 0;      ///< cells with p > 0
+  long bad_cells = 0;             ///< cells whose spacing is not finite
 };
-
-/// The lane type of ContactReduceFunctor's row loop: four cells per step where the host
-/// compiler targets 256-bit vectors, else two.
-using ContactRowLanes = std::conditional<kWideHostVectors, DoubleQuad, DoublePair>::type;
 
 /// Force, moments and area of the contact pressure over a field of control volumes.
 /// With WritePressure the per-cell pressure (Pa) is stored as well (snapshots). Lanes (DoublePair
@@ -308,7 +431,10 @@ struct ContactReduceFunctor {
   /// one more step over the row's last W cells, with the lanes already done weighted zero. Cells
   /// below the table (deep interference, h < h_lo) take a second pass over the row, only where
   /// the row has one, so that the main loop stays small. Every path does the same operations per
-  /// cell, so the pressure bits do not depend on the path.
+  /// cell, so the pressure bits do not depend on the path. This is contact_row_walk's loop written
+  /// out: through the walker, with the five running sums captured by its callbacks, GCC 12 built
+  /// the reduction 4-6 % slower with every cell in the table and up to 25 % slower on a
+  /// take-off-like field (perf/RESULTS.md), and this loop is the one the take-off runs.
   KOKKOS_INLINE_FUNCTION void row(const int i, value_type& sum) const {
     typedef Lanes V;
     constexpr int W = V::lanes;
@@ -478,23 +604,12 @@ struct ContactReduceFunctor {
     sum.cells_in_contact += fast_cells + static_cast<long>(lane_sum(n_sum));
     sum.bad_cells += bad;
   }
-  /// Cells (i, j .. j + W - 1): one load where j runs along memory (LayoutRight).
+  /// Cells (i, j .. j + W - 1) of the spacing, and the pressure stores of W cells.
   KOKKOS_FORCEINLINE_FUNCTION Lanes spacing_lanes(const int i, const int j) const {
-    if constexpr (std::is_same<typename ConstView2D::array_layout, Kokkos::LayoutRight>::value) {
-      return load_lanes<Lanes>(&spacing_m(i, j));
-    } else {
-      double d[Lanes::lanes];
-      for (int l = 0; l < Lanes::lanes; ++l) d[l] = spacing_m(i, j + l);
-      return load_lanes<Lanes>(d);
-    }
+    return row_lanes<Lanes>(spacing_m, i, j);
   }
-  /// pressure_Pa(i, j + l) = v lane l.
   KOKKOS_FORCEINLINE_FUNCTION void store_pressure(const int i, const int j, const Lanes v) const {
-    if constexpr (std::is_same<typename View2D::array_layout, Kokkos::LayoutRight>::value) {
-      store_lanes(&pressure_Pa(i, j), v);
-    } else {
-      for (int l = 0; l < Lanes::lanes; ++l) pressure_Pa(i, j + l) = v.lane(l);
-    }
+    store_row_lanes(pressure_Pa, i, j, v);
   }
   KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v = value_type(); }
   KOKKOS_INLINE_FUNCTION void join(value_type& a, const value_type& b) const { add(a, b); }

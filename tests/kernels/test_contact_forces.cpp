@@ -236,7 +236,9 @@ void mixed_rows_with_deep_interference() {
 // the table, chunks that start inside the table and then fail the test in their first, middle or
 // last step, and every remainder ny mod 4 with its last step fast, above the table or mixed. Both
 // give the pressure bits of m.pressure_Pa cell by cell and the same count, and their sums equal
-// those of a cell-by-cell loop here to 1e-13 (only the order of the additions differs).
+// those of a cell-by-cell loop here to 1e-13 (only the order of the additions differs). The
+// field kernel (pressure_field on 2-D Views, the same line walk) gives the same pressure and area
+// bits.
 template <class Lanes>
 ContactSums reduce_with(const AsperityContact& m, const View2D& s, const Axis& x, const Axis& y,
                         const View2D& p) {
@@ -284,6 +286,14 @@ void two_and_four_cells_per_step() {
       View2D p2("p2", nx, ny), p4("p4", nx, ny);
       const ContactSums a = reduce_with<DoublePair>(m, s, x, y, p2);
       const ContactSums b = reduce_with<DoubleQuad>(m, s, x, y, p4);
+      // the per-cell field kernel's line walk (pressure_field on 2-D Views), with and without
+      // the area: the same bits cell by cell
+      View2D pf("pf", nx, ny), af("af", nx, ny), pg("pg", nx, ny);
+      m.pressure_field(s, pf, af);
+      m.pressure_field(s, pg, View2D());
+      auto hpf = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pf);
+      auto haf = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), af);
+      auto hpg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pg);
       auto h2 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p2);
       auto h4 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p4);
       auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s);
@@ -294,6 +304,9 @@ void two_and_four_cells_per_step() {
           const double d = hs(i, j), pc = m.pressure_Pa(d), dA = x.w[i] * y.w[j];
           ASSERT_EQ(h2(i, j), h4(i, j)) << w << " " << ny << " " << i << " " << j;
           ASSERT_EQ(h2(i, j), pc) << w << " " << ny << " " << i << " " << j;
+          ASSERT_EQ(hpf(i, j), pc) << w << " " << ny << " " << i << " " << j;
+          ASSERT_EQ(hpg(i, j), pc) << w << " " << ny << " " << i << " " << j;
+          ASSERT_EQ(haf(i, j), m.area_fraction(d)) << w << " " << ny << " " << i << " " << j;
           r.force_N += pc * dA;
           r.pitch_moment_Nm += pc * dA * (xg - x.c[i]);
           r.roll_moment_Nm += pc * dA * (yg - y.c[j]);
