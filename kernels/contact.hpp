@@ -25,9 +25,9 @@ constexpr int kContactCoefPerInterval = 8;
 
 /// Small fixed parameters of one run's table; they ride in functors by value.
 struct ContactTableParams {
-  double h_lo = 0.0;    ///< lower end of the table (units of sigma)
-  double h_hi = 0.0;    ///< upper end: zero pressure and area at and above
-  double inv_dh = 0.0;  ///< 1 / table spacing
+  double h_lo = 0.0;      ///< lower end of the table (units of sigma)
+  double h_hi = 0.0;      ///< upper end: zero pressure and area at and above
+  double inv_dh = 0.0;    ///< 1 / table spacing
   int n_intervals = 0;
   int greenwood_williamson = 0;  ///< 1: w = infinity (no plastic branch)
   double w = 0.0;                ///< omega_c / sigma (CEB)
@@ -66,21 +66,14 @@ KOKKOS_INLINE_FUNCTION void contact_asymptote(const ContactTableParams& p, doubl
   const double a = -h;
   const double inv_a = 1.0 / a;
   // C(3/2, k), k = 0..8
-  const double c[9] = {1.0,         1.5,          0.375,          -0.0625,          0.0234375,
-                       -0.01171875, 0.0068359375, -0.00439453125, 0.003021240234375};
+  const double c[9] = {1.0,           1.5,           0.375,          -0.0625,       0.0234375,
+                       -0.01171875,   0.0068359375,  -0.00439453125, 0.003021240234375};
   double m[9];
   // Above t = 40 phi(t) t^7 underflows: the truncated moments are the full ones.
   const double t = p.greenwood_williamson ? 0.0 : h + p.w;
   if (p.greenwood_williamson || t > 40.0) {
-    m[0] = 1.0;
-    m[1] = 0.0;
-    m[2] = 1.0;
-    m[3] = 0.0;
-    m[4] = 3.0;
-    m[5] = 0.0;
-    m[6] = 15.0;
-    m[7] = 0.0;
-    m[8] = 105.0;
+    m[0] = 1.0; m[1] = 0.0; m[2] = 1.0; m[3] = 0.0; m[4] = 3.0;
+    m[5] = 0.0; m[6] = 15.0; m[7] = 0.0; m[8] = 105.0;
   } else if (t < -40.0) {  // |t|^7 phi(t) underflows: nothing of the elastic branch is left
     for (int k = 0; k <= 8; ++k) m[k] = 0.0;
   } else {
@@ -230,9 +223,9 @@ struct ContactScales {
 /// compiler targets 256-bit vectors, else two.
 using ContactRowLanes = std::conditional<kWideHostVectors, DoubleQuad, DoublePair>::type;
 
-/// Steps of W cells per chunk of contact_row_walk's two-phase loop on the host. On a device a row
-/// is one thread's work and the chunk's buffers would sit in local memory: one step per chunk
-/// there, which leaves the two-phase path out.
+/// Steps of W cells per chunk of the two-phase row loops on the host (contact_row_walk and
+/// ContactReduceFunctor::row). On a device a row is one thread's work and the chunk's buffers
+/// would sit in local memory: one step per chunk there, which leaves the two-phase path out.
 constexpr int kContactChunkSteps = kHostMemory ? 16 : 1;
 
 /// Cells (i, j .. j + V::lanes - 1) of a 2-D View: one load where j runs along memory
@@ -390,13 +383,13 @@ struct ContactPressureFunctor {
 
 /// Sums gathered by ContactReduceFunctor (one small struct comes back to the host).
 struct ContactSums {
-  double force_N = 0.0;           ///< sum p dA
-  double pitch_moment_Nm = 0.0;   ///< sum p (x_g - x) dA
-  double roll_moment_Nm = 0.0;    ///< sum p (y_g - y) dA
-  double force_spacing_Nm = 0.0;  ///< sum p d dA (friction arm correction)
-  double real_area_m2 = 0.0;      ///< sum (A_r/A) dA
-  long cells_in_contact = 0;      ///< cells with p > 0
-  long bad_cells = 0;             ///< cells whose spacing is not finite
+  double force_N = 0.0;          ///< sum p dA
+  double pitch_moment_Nm = 0.0;  ///< sum p (x_g - x) dA
+  double roll_moment_Nm = 0.0;   ///< sum p (y_g - y) dA
+  double force_spacing_Nm = 0.0; ///< sum p d dA (friction arm correction)
+  double real_area_m2 = 0.0;     ///< sum (A_r/A) dA
+  long cells_in_contact = 0;     ///< cells with p > 0
+  long bad_cells = 0;            ///< cells whose spacing is not finite
 };
 
 /// Force, moments and area of the contact pressure over a field of control volumes.
